@@ -1,0 +1,339 @@
+"""The ``wmds`` command: thin over the packages.
+
+Every command prints a short human summary, or with ``--json`` one JSON object whose keys carry
+their units. User errors (bad designs, files, arguments) print one line and exit with status 1;
+usage errors exit with status 2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+from rich.console import Console
+from rich.text import Text
+
+from wmds._errors import ParameterError, WmdsError
+
+app = typer.Typer(
+    name="wmds",
+    help="Virtual prototype of a wheeled mobile driving simulator (WMDS).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+design_app = typer.Typer(help="Simulator designs: list, show and check.", no_args_is_help=True)
+surface_app = typer.Typer(help="Driving surfaces (ISO 8608): generate, analyze, depth gauge.",
+                          no_args_is_help=True)
+vibration_app = typer.Typer(help="Whole-body vibration (ISO 2631-1).", no_args_is_help=True)
+app.add_typer(design_app, name="design")
+app.add_typer(surface_app, name="surface")
+app.add_typer(vibration_app, name="vibration")
+
+out = Console(soft_wrap=True)
+err = Console(stderr=True)
+
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")]
+
+
+def _print_json(data: Any) -> None:
+    sys.stdout.write(json.dumps(data, indent=2, allow_nan=False, default=_json_default) + "\n")
+
+
+def _json_default(obj: Any) -> Any:
+    import numpy as np
+
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+# --------------------------------------------------------------------------------------------
+# wmds run
+# --------------------------------------------------------------------------------------------
+
+
+@app.command()
+def run(
+    design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("wmds-out"),
+    seed: Annotated[int, typer.Option(help="Seed of the default floor.")] = 1,
+    as_json: JsonOpt = False,
+) -> None:
+    """Run the main job on built-in defaults: write report.html and summary.json."""
+    from wmds.report import run_main_job
+
+    summary = run_main_job(design, out_dir, seed=seed, progress=not as_json)
+    if as_json:
+        _print_json(summary)
+        return
+    floor = summary["floor"]
+    out.print(f"[bold]wmds run[/] design [cyan]{summary['design']}[/] -> {out_dir}/report.html")
+    out.print(
+        f"  default floor: roughness {floor['roughness_coefficient_m3'] * 1e6:.3g} cm^3 "
+        f"(class {floor['iso8608_class']}), estimated {floor['estimated_roughness_coefficient_m3'] * 1e6:.3g} cm^3, "
+        f"depth gauge 4 m mean {floor['depth_gauge_4m_mean_m'] * 1e3:.2f} mm"
+    )
+    rel = summary["depth_gauge_relation"]
+    out.print(
+        f"  depth gauge relation: d = {rel['coefficient']:.4g} * Phi^{rel['exponent']:.3g}; "
+        f"asphalt (2 mm) ~ {rel['asphalt_roughness_coefficient_m3'] * 1e6:.3g} cm^3"
+    )
+    out.print(f"  done in {summary['elapsed_s']:.1f} s")
+
+
+# --------------------------------------------------------------------------------------------
+# wmds design
+# --------------------------------------------------------------------------------------------
+
+
+@design_app.command("list")
+def design_list(as_json: JsonOpt = False) -> None:
+    """List the shipped presets."""
+    from wmds.design import load_design, preset_names
+
+    names = preset_names()
+    if as_json:
+        _print_json({"presets": names})
+        return
+    for name in names:
+        out.print(f"{name:18s} {load_design(name).description}")
+
+
+@design_app.command("show")
+def design_show(
+    name: Annotated[str, typer.Argument(help="Preset name or design TOML file.")],
+) -> None:
+    """Print a design as TOML (presets with their source tags): a starting point for your own."""
+    from wmds.design import design_to_toml, load_design, preset_names, preset_text
+
+    if name in preset_names():
+        sys.stdout.write(preset_text(name))
+    else:
+        sys.stdout.write(design_to_toml(load_design(name)))
+
+
+@design_app.command("check")
+def design_check(
+    file: Annotated[Path, typer.Argument(help="Design TOML file to validate.")],
+    as_json: JsonOpt = False,
+) -> None:
+    """Validate a design file and explain each problem (field, value, allowed range)."""
+    from wmds.design import load_design
+
+    d = load_design(file)
+    if as_json:
+        _print_json({"valid": True, "name": d.name, "mass_kg": d.platform.mass_kg,
+                     "tipping_acceleration_mps2": d.platform.tipping_acceleration_mps2()})
+    else:
+        out.print(f"[green]ok[/] {file}: design '{d.name}' is valid "
+                  f"(mass {d.platform.mass_kg:g} kg, tipping limit "
+                  f"{d.platform.tipping_acceleration_mps2():.3g} m/s^2)")
+
+
+# --------------------------------------------------------------------------------------------
+# wmds surface
+# --------------------------------------------------------------------------------------------
+
+
+def _parse_size(size: str) -> tuple[float, float]:
+    try:
+        lx, ly = (float(v) for v in size.lower().split("x"))
+    except ValueError:
+        raise ParameterError(f"--size {size!r}: write it as LXxLY in metres, e.g. 20x10") from None
+    if not (lx > 0 and ly > 0 and math.isfinite(lx) and math.isfinite(ly)):
+        raise ParameterError(f"--size {size!r}: both sides must be positive")
+    return lx, ly
+
+
+@surface_app.command("generate")
+def surface_generate(
+    out_file: Annotated[Path, typer.Option("--out", help="Output: .csv (1-D profile) or .npz (2-D window).")],
+    seed: Annotated[int, typer.Option(help="Random seed.")],
+    roughness: Annotated[Optional[float], typer.Option(
+        help="Roughness coefficient Phi_h(1 rad/m) in m^3 (1 cm^3 = 1e-6).")] = None,
+    iso_class: Annotated[Optional[str], typer.Option("--class", help="ISO 8608 class A..H (its mean).")] = None,
+    waviness: Annotated[float, typer.Option(help="Waviness w.")] = 2.0,
+    length: Annotated[Optional[float], typer.Option(help="1-D profile length, m.")] = None,
+    size: Annotated[Optional[str], typer.Option(help="2-D window LXxLY in m, e.g. 20x10.")] = None,
+    dx: Annotated[float, typer.Option(help="Sample spacing, m.")] = 0.01,
+    as_json: JsonOpt = False,
+) -> None:
+    """Generate a 1-D profile (--length) or a 2-D isotropic surface window (--size)."""
+    import numpy as np
+
+    from wmds import surface
+
+    if (roughness is None) == (iso_class is None):
+        raise ParameterError("give exactly one of --roughness PHI_M3 or --class A..H")
+    if (length is None) == (size is None):
+        raise ParameterError("give exactly one of --length L (1-D profile) or --size LXxLY (2-D window)")
+    if not (dx > 0 and math.isfinite(dx)):
+        raise ParameterError(f"--dx {dx}: must be a positive spacing in metres")
+    phi0 = roughness if roughness is not None else surface.class_roughness(iso_class.upper(), waviness=waviness)
+    if phi0 < 0 or not math.isfinite(phi0):
+        raise ParameterError(f"--roughness {phi0}: must be a non-negative number in m^3 (1 cm^3 = 1e-6)")
+    suffix = out_file.suffix.lower()
+    if length is not None:
+        if suffix not in (".csv", ".parquet"):
+            raise ParameterError(f"--out {out_file}: a 1-D profile is written as .csv or .parquet")
+        if not (length > 2 * dx):
+            raise ParameterError(f"--length {length}: must be longer than two samples ({2 * dx} m)")
+        x, z = surface.generate_profile(length, dx, phi0, waviness, seed=seed)
+        surface.write_profile(out_file, x, z)
+        info = {"kind": "profile", "samples": int(x.size), "length_m": float(x[-1] - x[0] + dx)}
+        rms = float(np.std(z))
+    else:
+        if suffix != ".npz":
+            raise ParameterError(f"--out {out_file}: a 2-D window is written as .npz")
+        lx, ly = _parse_size(size)
+        nx, ny = int(round(lx / dx)), int(round(ly / dx))
+        if nx * ny > 60e6:
+            raise ParameterError(
+                f"--size {size} at --dx {dx} is {nx * ny / 1e6:.0f} million points; stay below 60 million "
+                "(coarser --dx or a smaller window)"
+            )
+        field = surface.SurfaceField(phi0, waviness, seed=seed, omega_max=math.pi / dx)
+        xs, ys = np.arange(nx) * dx, np.arange(ny) * dx
+        z = field.window(xs, ys)
+        surface.save_surface_npz(out_file, xs, ys, z)
+        info = {"kind": "surface", "nx": nx, "ny": ny}
+        rms = float(np.std(z))
+    result = {"out": str(out_file), "roughness_coefficient_m3": phi0, "waviness": waviness,
+              "iso8608_class": surface.iso8608_class(phi0, waviness), "rms_m": rms, **info}
+    if as_json:
+        _print_json(result)
+    else:
+        out.print(f"wrote {out_file} ({info['kind']}, class {result['iso8608_class']}, r.m.s. {rms * 1e3:.3g} mm)")
+
+
+def _read_surface_rows(path: Path):
+    """Profiles to analyse: a 1-D file, or the rows of a 2-D .npz window."""
+    from wmds import surface
+
+    if path.suffix.lower() == ".npz":
+        x, _y, z = surface.load_surface_npz(path)
+        return x, z
+    return surface.read_profile(path)
+
+
+@surface_app.command("analyze")
+def surface_analyze(
+    file: Annotated[Path, typer.Argument(help="Profile (.csv/.parquet with x_m,z_m) or 2-D .npz.")],
+    as_json: JsonOpt = False,
+) -> None:
+    """Estimate roughness coefficient, waviness and ISO 8608 class of a measured profile."""
+    from wmds import surface
+
+    x, z = _read_surface_rows(file)
+    result = surface.analyze_profile(x, z).to_dict()
+    if as_json:
+        _print_json(result)
+    else:
+        out.print(
+            f"{file}: roughness {result['roughness_coefficient_m3'] * 1e6:.4g} cm^3, waviness "
+            f"{result['waviness']:.3g}, class {result['iso8608_class']}, r.m.s. {result['rms_m'] * 1e3:.3g} mm"
+        )
+
+
+@surface_app.command("depth-gauge")
+def surface_depth_gauge(
+    file: Annotated[Path, typer.Argument(help="Profile (.csv/.parquet with x_m,z_m) or 2-D .npz.")],
+    length: Annotated[float, typer.Option(help="Distance of the measuring points, m.")] = 4.0,
+    method: Annotated[str, typer.Option(help="chord or straightedge.")] = "chord",
+    as_json: JsonOpt = False,
+) -> None:
+    """Depth gauge (Stichmass, DIN 18202) over windows of the given length."""
+    from wmds import surface
+
+    if method not in ("chord", "straightedge"):
+        raise ParameterError(f"--method {method!r}: use chord or straightedge")
+    x, z = _read_surface_rows(file)
+    dx = float(x[1] - x[0])
+    result = surface.depth_gauge(z, dx, length_m=length, method=method).to_dict()
+    if as_json:
+        _print_json(result)
+    else:
+        out.print(
+            f"{file}: depth gauge over {length:g} m ({method}): mean {result['depth_gauge_mean_m'] * 1e3:.3g} mm, "
+            f"95 % {result['depth_gauge_p95_m'] * 1e3:.3g} mm, max {result['depth_gauge_max_m'] * 1e3:.3g} mm"
+        )
+
+
+@surface_app.command("relation")
+def surface_relation(
+    length: Annotated[float, typer.Option(help="Distance of the measuring points, m.")] = 4.0,
+    as_json: JsonOpt = False,
+) -> None:
+    """Monte-Carlo relation: mean depth gauge = coefficient * Phi^exponent (chord method)."""
+    from wmds import surface
+
+    rel = surface.depth_gauge_relation(length_m=length)
+    result = rel.to_dict()
+    if as_json:
+        _print_json(result)
+    else:
+        lo, hi = result["coefficient_ci95"]
+        out.print(
+            f"mean depth gauge over {length:g} m = {result['coefficient']:.4g} [{lo:.4g}, {hi:.4g}] "
+            f"* Phi_m3^{result['exponent']:.3g}  ({result['samples']} profiles)"
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# wmds vibration
+# --------------------------------------------------------------------------------------------
+
+
+@vibration_app.command("evaluate")
+def vibration_evaluate(
+    file: Annotated[Path, typer.Argument(help="CSV/Parquet with t_s and a_x_mps2, ..., *_rate_radps.")],
+    design: Annotated[str, typer.Option(help="Design whose perception thresholds apply.")] = "morpheus",
+    as_json: JsonOpt = False,
+) -> None:
+    """ISO 2631-1 weighted r.m.s. per direction and the 1-s running total vibration value."""
+    from wmds import perception
+    from wmds.design import load_design
+
+    thresholds = load_design(design).perception
+    t, channels = perception.load_vibration_file(file)
+    result = perception.evaluate_vibration(t, channels, thresholds=thresholds).to_dict()
+    if as_json:
+        _print_json(result)
+        return
+    for key, value in result["weighted_rms_mps2"].items():
+        unit = "m/s^2" if key in ("x", "y", "z") else "rad/s^2"
+        out.print(f"  {key:6s} weighted r.m.s. {value:.4g} {unit}")
+    out.print(
+        f"  total vibration value (1 s running) max {result['total_vibration_value_max_mps2']:.4g} m/s^2, "
+        f"{100 * result['share_above_threshold']:.1f} % of the time above {result['threshold_mps2']:g} m/s^2"
+    )
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: run the CLI, turning user errors into one line and an exit status.
+
+    Returns 0 on success, 1 for a user error (bad design, file or argument; the message says
+    what is wrong) and 2 for a usage error (unknown option, missing argument).
+    """
+    try:
+        app(args=argv, prog_name="wmds")
+    except SystemExit as exc:
+        code = exc.code
+        return code if isinstance(code, int) else (0 if code is None else 1)
+    except WmdsError as exc:
+        err.print(Text.assemble(("error: ", "bold red"), str(exc)), highlight=False, soft_wrap=True)
+        return 1
+    except KeyboardInterrupt:
+        err.print("interrupted")
+        return 130
+    return 0

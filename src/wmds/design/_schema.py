@@ -1,0 +1,411 @@
+"""The simulator-design schema: validated, frozen parameter objects.
+
+A design is what a simulator designer varies: platform geometry and masses, the wheel units
+(tyre, drive, steering), the accumulator, the hexapod, the driver's position, the perception
+thresholds, the driving area and the operating envelope. Every value is SI (m, kg, s, N, rad,
+W, V, A). Later capabilities extend the schema by adding fields with defaults, so older design
+files stay valid; ``schema_version`` is bumped only for incompatible changes.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from wmds.design._thresholds import PerceptionThresholds
+
+G = 9.80665  # standard gravity, m/s^2
+
+SCHEMA_VERSION = 1
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Platform(_Frozen):
+    """Rigid platform with three wheel units at the corners of an equilateral triangle.
+
+    Attributes
+    ----------
+    mass_kg : float, kg
+        Total mass of the simulator including the test person.
+    cog_height_m : float, m
+        Height of the centre of gravity above the floor (the CoG is above the centroid).
+    inertia_roll_kgm2, inertia_pitch_kgm2, inertia_yaw_kgm2 : float, kg m^2
+        Principal moments of inertia about the centre of gravity (platform frame P).
+    triangle_side_m : float, m
+        Side a of the wheel triangle (distance between two wheel contact points).
+    overall_height_m : float, m
+        Height of the whole simulator.
+    wheel1_angle_rad : float, rad
+        Direction of wheel 1 from the centroid, measured from the platform x axis (0: on +x).
+    mass_breakdown_kg : dict of str to float, kg
+        Optional masses of the subsystems; when given they must add up to ``mass_kg``.
+    """
+
+    mass_kg: float = Field(gt=0.0, le=1.0e5)
+    cog_height_m: float = Field(gt=0.0, le=10.0)
+    inertia_roll_kgm2: float = Field(gt=0.0, le=1.0e6)
+    inertia_pitch_kgm2: float = Field(gt=0.0, le=1.0e6)
+    inertia_yaw_kgm2: float = Field(gt=0.0, le=1.0e6)
+    triangle_side_m: float = Field(ge=0.3, le=30.0)
+    overall_height_m: float = Field(gt=0.0, le=15.0)
+    wheel1_angle_rad: float = Field(0.0, ge=-math.pi, le=math.pi)
+    mass_breakdown_kg: dict[str, float] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Platform:
+        if self.cog_height_m >= self.overall_height_m:
+            raise ValueError(
+                f"cog_height_m = {self.cog_height_m} must be below overall_height_m = "
+                f"{self.overall_height_m}"
+            )
+        if any(v < 0 for v in self.mass_breakdown_kg.values()):
+            raise ValueError("mass_breakdown_kg: every subsystem mass must be >= 0")
+        if self.mass_breakdown_kg:
+            total = sum(self.mass_breakdown_kg.values())
+            if abs(total - self.mass_kg) > 0.01 * self.mass_kg:
+                raise ValueError(
+                    f"mass_breakdown_kg adds up to {total:g} kg but mass_kg = {self.mass_kg:g}; "
+                    "make them agree within 1 % or drop the breakdown"
+                )
+        jx, jy, jz = self.inertia_roll_kgm2, self.inertia_pitch_kgm2, self.inertia_yaw_kgm2
+        if jx + jy < jz * (1 - 1e-9) or jx + jz < jy * (1 - 1e-9) or jy + jz < jx * (1 - 1e-9):
+            raise ValueError(
+                f"inertias ({jx:g}, {jy:g}, {jz:g}) kg m^2 violate the triangle inequality of a "
+                "rigid body (each must be at most the sum of the other two)"
+            )
+        return self
+
+    @property
+    def circumradius_m(self) -> float:
+        """Distance R = a/sqrt(3) from the centroid to each wheel, m."""
+        return self.triangle_side_m / math.sqrt(3.0)
+
+    @property
+    def inradius_m(self) -> float:
+        """Distance r = a/(2 sqrt(3)) from the centroid to each triangle side, m."""
+        return self.triangle_side_m / (2.0 * math.sqrt(3.0))
+
+    def wheel_positions_m(self) -> np.ndarray:
+        """Wheel contact points in the platform frame P, shape (3, 2), m.
+
+        Wheel i sits at angle ``wheel1_angle_rad + 2 pi (i - 1) / 3`` from the x axis
+        (counter-clockwise, ISO 8855: x forward, y left).
+        """
+        ang = self.wheel1_angle_rad + 2.0 * np.pi * np.arange(3) / 3.0
+        return self.circumradius_m * np.column_stack([np.cos(ang), np.sin(ang)])
+
+    def tipping_acceleration_mps2(self) -> float:
+        """Smallest horizontal acceleration that lifts a wheel (quasi-static), m/s^2.
+
+        The worst direction is perpendicular to a triangle side: a_tip = g r / h.
+        """
+        return G * self.inradius_m / self.cog_height_m
+
+
+class Tyre(_Frozen):
+    """Tyre of a wheel unit (vertical and friction data; Magic Formula files come later).
+
+    Attributes
+    ----------
+    kind : {"solid", "pneumatic"}
+    name : str
+        Product name, for the report.
+    radius_m, width_m : float, m
+        Unloaded radius and width.
+    wheels_per_unit : int
+        1 for a single wheel, 2 for twin wheels (the full-scale concept).
+    peak_friction : float, -
+        Peak friction coefficient on the driving surface.
+    vertical_stiffness_datasheet_npm : float or None, N/m
+        Manufacturer's vertical stiffness (static), for comparison.
+    static_c1_npm2 : float, N/m^2
+        Quadratic coefficient of the static characteristic F = c1 d^2 + c2 d.
+    static_c2_npm : float, N/m
+        Linear coefficient of the static characteristic.
+    rolling_stiffness_factor : float, -
+        Factor rho on the linearised static stiffness in rolling (rolling natural frequency is
+        sqrt(rho) times the static one).
+    damping_ratio : float, -
+        Viscous damping as damping ratio of the rolling heave mode.
+    """
+
+    kind: Literal["solid", "pneumatic"]
+    name: str = ""
+    radius_m: float = Field(gt=0.02, le=2.0)
+    width_m: float = Field(gt=0.005, le=1.0)
+    wheels_per_unit: int = Field(1, ge=1, le=4)
+    peak_friction: float = Field(gt=0.05, le=2.0)
+    vertical_stiffness_datasheet_npm: float | None = Field(None, gt=0.0, le=1.0e9)
+    static_c1_npm2: float = Field(ge=0.0, le=1.0e12)
+    static_c2_npm: float = Field(gt=0.0, le=1.0e9)
+    rolling_stiffness_factor: float = Field(1.0, gt=0.0, le=1.0)
+    damping_ratio: float = Field(0.1, ge=0.0, lt=1.0)
+
+    def static_force_n(self, deflection_m: float | np.ndarray) -> float | np.ndarray:
+        """Static tyre force F(d) = c1 d^2 + c2 d for deflection d >= 0, N."""
+        d = np.maximum(deflection_m, 0.0)
+        return self.static_c1_npm2 * d * d + self.static_c2_npm * d
+
+    def static_deflection_m(self, load_n: float) -> float:
+        """Deflection at a static load (inverse of :meth:`static_force_n`), m."""
+        if load_n < 0:
+            raise ValueError("load_n must be >= 0")
+        c1, c2 = self.static_c1_npm2, self.static_c2_npm
+        if c1 == 0.0:
+            return load_n / c2
+        return (-c2 + math.sqrt(c2 * c2 + 4.0 * c1 * load_n)) / (2.0 * c1)
+
+    def linearised_stiffness_npm(self, load_n: float) -> float:
+        """Slope dF/dd of the static characteristic at a load, N/m."""
+        return 2.0 * self.static_c1_npm2 * self.static_deflection_m(load_n) + self.static_c2_npm
+
+
+class Drive(_Frozen):
+    """Traction drive of one wheel unit: motor, controller and gearbox.
+
+    Attributes
+    ----------
+    motor : str
+    motor_peak_torque_nm, motor_continuous_torque_nm : float, N m
+    motor_peak_power_w : float, W
+    gear_ratio : float, -
+        Motor speed / wheel speed.
+    gearbox_continuous_torque_nm, gearbox_short_torque_nm : float, N m
+        Output-side limits of the gearbox.
+    torque_lag_s : float, s
+        First-order lag of the motor torque.
+    controller_continuous_current_a, controller_peak_current_a : float, A
+    """
+
+    motor: str = ""
+    motor_peak_torque_nm: float = Field(gt=0.0, le=1.0e5)
+    motor_continuous_torque_nm: float = Field(gt=0.0, le=1.0e5)
+    motor_peak_power_w: float = Field(gt=0.0, le=1.0e7)
+    gear_ratio: float = Field(gt=0.0, le=1000.0)
+    gearbox_continuous_torque_nm: float = Field(gt=0.0, le=1.0e6)
+    gearbox_short_torque_nm: float = Field(gt=0.0, le=1.0e6)
+    torque_lag_s: float = Field(0.005, ge=0.0, le=1.0)
+    controller_continuous_current_a: float | None = Field(None, gt=0.0)
+    controller_peak_current_a: float | None = Field(None, gt=0.0)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Drive:
+        if self.motor_continuous_torque_nm > self.motor_peak_torque_nm:
+            raise ValueError("motor_continuous_torque_nm must not exceed motor_peak_torque_nm")
+        if self.gearbox_continuous_torque_nm > self.gearbox_short_torque_nm:
+            raise ValueError("gearbox_continuous_torque_nm must not exceed gearbox_short_torque_nm")
+        if (self.controller_continuous_current_a and self.controller_peak_current_a
+                and self.controller_continuous_current_a > self.controller_peak_current_a):
+            raise ValueError("controller_continuous_current_a must not exceed controller_peak_current_a")
+        return self
+
+
+class Steering(_Frozen):
+    """Steering drive of one wheel unit (infinitely steerable).
+
+    Attributes
+    ----------
+    motor : str
+    gear_ratio : float, -
+    inertia_kgm2 : float, kg m^2
+        Inertia of the wheel unit about its steering axis.
+    step_90deg_time_s : float, s
+        Required (or achieved) time for a 90 deg steering step.
+    """
+
+    motor: str = ""
+    gear_ratio: float = Field(gt=0.0, le=1000.0)
+    inertia_kgm2: float = Field(gt=0.0, le=1.0e4)
+    step_90deg_time_s: float = Field(gt=0.0, le=10.0)
+
+
+class WheelUnit(_Frozen):
+    """One of the three identical wheel units."""
+
+    tyre: Tyre
+    drive: Drive
+    steering: Steering
+    camber_rad: float = Field(0.0, ge=-0.5, le=0.5)
+    toe_rad: float = Field(0.0, ge=-0.5, le=0.5)
+    caster_rad: float = Field(0.0, ge=-0.5, le=0.5)
+    offset_m: float = Field(0.0, ge=-0.5, le=0.5)
+
+
+class Accumulator(_Frozen):
+    """High-voltage accumulator.
+
+    Attributes
+    ----------
+    chemistry : str
+    cells : int
+        Number of cells in series.
+    nominal_voltage_v, max_voltage_v : float, V
+    capacity_ah : float, A h
+    energy_wh : float, W h
+        Nominal energy; must agree with nominal voltage x capacity within 5 %.
+    nominal_current_a, peak_current_a : float, A
+    peak_current_duration_s : float, s
+    max_power_w : float, W
+    """
+
+    chemistry: str = ""
+    cells: int | None = Field(None, ge=1, le=10000)
+    nominal_voltage_v: float = Field(gt=0.0, le=2000.0)
+    max_voltage_v: float = Field(gt=0.0, le=2000.0)
+    capacity_ah: float = Field(gt=0.0, le=1.0e4)
+    energy_wh: float = Field(gt=0.0, le=1.0e7)
+    nominal_current_a: float = Field(gt=0.0, le=1.0e4)
+    peak_current_a: float = Field(gt=0.0, le=1.0e4)
+    peak_current_duration_s: float = Field(gt=0.0, le=3600.0)
+    max_power_w: float = Field(gt=0.0, le=1.0e7)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Accumulator:
+        if self.max_voltage_v < self.nominal_voltage_v:
+            raise ValueError("max_voltage_v must be at least nominal_voltage_v")
+        if self.peak_current_a < self.nominal_current_a:
+            raise ValueError("peak_current_a must be at least nominal_current_a")
+        e = self.nominal_voltage_v * self.capacity_ah
+        if abs(e - self.energy_wh) > 0.05 * self.energy_wh:
+            raise ValueError(
+                f"energy_wh = {self.energy_wh:g} disagrees with nominal_voltage_v x capacity_ah = "
+                f"{e:g} W h by more than 5 %"
+            )
+        return self
+
+
+class Hexapod(_Frozen):
+    """Hexapod between platform (bottom plate) and cockpit (top plate).
+
+    Attributes
+    ----------
+    model : str
+    top_plate_mass_kg : float, kg
+        Mass moved by the hexapod (top plate and cockpit, HTP).
+    dead_time_s : float, s
+        Dead time from set pose to actuator response.
+    rise_time_s : float, s
+        Rise time of the actuator position loop (no overshoot).
+    current_loop_hz : float, Hz
+        Current-controller bandwidth.
+    """
+
+    model: str = ""
+    top_plate_mass_kg: float = Field(gt=0.0, le=1.0e4)
+    dead_time_s: float = Field(0.02, ge=0.0, le=1.0)
+    rise_time_s: float = Field(0.018, gt=0.0, le=1.0)
+    current_loop_hz: float = Field(1100.0, gt=0.0, le=1.0e5)
+
+
+class Cockpit(_Frozen):
+    """Driver position.
+
+    Attributes
+    ----------
+    head_position_m : tuple of 3 float, m
+        Driver's head relative to the platform's centre of gravity, platform frame P
+        (x forward, y left, z up).
+    """
+
+    head_position_m: tuple[float, float, float] = (0.0, 0.0, 1.0)
+
+    @model_validator(mode="after")
+    def _plausible(self) -> Cockpit:
+        if max(abs(v) for v in self.head_position_m) > 10.0:
+            raise ValueError("head_position_m: every component must be within +-10 m of the CoG")
+        return self
+
+
+class DrivingArea(_Frozen):
+    """Where the simulator may drive, earth frame E (origin at the start point).
+
+    Attributes
+    ----------
+    shape : {"circle", "polygon"}
+    radius_m : float, m
+        Radius of the circle (shape = "circle").
+    vertices_m : list of (x, y), m
+        Polygon corners in order (shape = "polygon"); the origin must lie inside.
+    """
+
+    shape: Literal["circle", "polygon"] = "circle"
+    radius_m: float | None = Field(None, gt=0.0, le=1.0e5)
+    vertices_m: list[tuple[float, float]] | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> DrivingArea:
+        if self.shape == "circle" and self.radius_m is None:
+            raise ValueError("shape = 'circle' needs radius_m")
+        if self.shape == "polygon":
+            if not self.vertices_m or len(self.vertices_m) < 3:
+                raise ValueError("shape = 'polygon' needs vertices_m with at least 3 corners")
+            if not self.contains(0.0, 0.0):
+                raise ValueError("the start point (0, 0) must lie inside the polygon vertices_m")
+        return self
+
+    def contains(self, x: float | np.ndarray, y: float | np.ndarray) -> np.ndarray:
+        """Whether earth-frame points lie inside the area (boolean array)."""
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        if self.shape == "circle":
+            return np.hypot(x, y) <= self.radius_m
+        v = np.asarray(self.vertices_m, float)
+        inside = np.zeros(np.broadcast(x, y).shape, bool)
+        for (x1, y1), (x2, y2) in zip(v, np.roll(v, -1, axis=0)):
+            crosses = (y1 > y) != (y2 > y)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                xc = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
+            inside ^= crosses & (x < xc)
+        return inside
+
+
+class Operation(_Frozen):
+    """Operating envelope.
+
+    Attributes
+    ----------
+    max_speed_mps : float, m/s
+    max_acceleration_mps2 : float, m/s^2
+        Largest horizontal acceleration the platform is designed for.
+    """
+
+    max_speed_mps: float = Field(gt=0.0, le=100.0)
+    max_acceleration_mps2: float = Field(gt=0.0, le=50.0)
+
+
+class Design(_Frozen):
+    """A complete simulator design.
+
+    Build one with :func:`wmds.design.load_design` (preset name or TOML file) rather than by
+    hand; the TOML layout mirrors these fields (``wmds design show morpheus``).
+    """
+
+    schema_version: int = Field(SCHEMA_VERSION, ge=1, le=SCHEMA_VERSION)
+    name: str = Field(min_length=1)
+    description: str = ""
+    platform: Platform
+    wheel_unit: WheelUnit
+    accumulator: Accumulator
+    hexapod: Hexapod
+    cockpit: Cockpit = Cockpit()
+    perception: PerceptionThresholds = PerceptionThresholds()
+    driving_area: DrivingArea
+    operation: Operation
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Design:
+        a_tip = self.platform.tipping_acceleration_mps2()
+        if self.operation.max_acceleration_mps2 > a_tip:
+            raise ValueError(
+                f"operation.max_acceleration_mps2 = {self.operation.max_acceleration_mps2:g} exceeds "
+                f"the quasi-static tipping limit g*r/h = {a_tip:.3g} m/s^2 of this platform; lower it, "
+                "lower platform.cog_height_m or widen platform.triangle_side_m"
+            )
+        if self.hexapod.top_plate_mass_kg >= self.platform.mass_kg:
+            raise ValueError("hexapod.top_plate_mass_kg must be less than platform.mass_kg")
+        return self

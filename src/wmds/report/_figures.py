@@ -1,0 +1,103 @@
+"""Figures of the report (matplotlib, Agg backend)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from wmds import perception, surface  # noqa: E402
+
+_CLASS_LETTERS = "ABCDEFGH"
+
+
+def floor_psd(ov, *, asphalt_phi_m3: float | None = None):
+    """Estimated displacement PSD of the floor's cuts against the ISO 8608 classes."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    omega = ov.omega_radpm
+    keep = omega > 0
+    om = np.geomspace(max(omega[keep].min(), 1e-3), omega.max(), 200)
+    for letter in "ABCDE":
+        upper = surface.class_roughness(letter, "upper", waviness=2.0)
+        ax.loglog(om, surface.roughness_psd(om, upper, 2.0), color="0.6", lw=0.8, ls="--")
+        ax.text(om[-1] * 1.05, surface.roughness_psd(om[-1], upper, 2.0), f"{letter}/{chr(ord(letter) + 1)}",
+                fontsize=7, color="0.4", va="center")
+    ax.loglog(omega[keep], ov.phi_estimated_m3[keep], color="C0", lw=1.0,
+              label=f"estimated, mean of {len(ov.cut_roughness_m3)} cuts")
+    ax.loglog(om, surface.roughness_psd(om, ov.roughness_coefficient_m3, ov.waviness), color="C3", lw=1.5,
+              label=f"specified: {ov.roughness_coefficient_m3 * 1e6:.3g} cm^3, w = {ov.waviness:g}")
+    if asphalt_phi_m3:
+        ax.loglog(om, surface.roughness_psd(om, asphalt_phi_m3, 2.0), color="C2", lw=1.0, ls=":",
+                  label=f"2 mm depth gauge (best asphalt): {asphalt_phi_m3 * 1e6:.3g} cm^3")
+    ax.set_xlabel("spatial circular frequency Omega, rad/m")
+    ax.set_ylabel("displacement PSD Phi_h, m^3")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="lower left")
+    return fig
+
+
+def floor_map(ov):
+    """Heights of a small window of the floor."""
+    fig, ax = plt.subplots(figsize=(5.6, 4.6))
+    mesh = ax.pcolormesh(ov.window_x_m, ov.window_y_m, ov.window_z_m * 1e3, shading="auto", cmap="viridis")
+    fig.colorbar(mesh, ax=ax, label="height, mm")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x, m")
+    ax.set_ylabel("y, m")
+    return fig
+
+
+def depth_gauge_histogram(windows_m: np.ndarray, predicted_mean_m: float, length_m: float):
+    """Distribution of the window depth gauges along the cuts."""
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    ax.hist(windows_m * 1e3, bins=60, color="C0", alpha=0.8, density=True)
+    ax.axvline(np.mean(windows_m) * 1e3, color="k", lw=1.2, label=f"mean {np.mean(windows_m) * 1e3:.2f} mm")
+    ax.axvline(predicted_mean_m * 1e3, color="C3", lw=1.2, ls="--",
+               label=f"relation {predicted_mean_m * 1e3:.2f} mm")
+    ax.set_xlabel(f"depth gauge over {length_m:g} m (chord), mm")
+    ax.set_ylabel("density, 1/mm")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def depth_gauge_relation(rel, *, floor_phi_m3: float | None = None, asphalt_depth_m: float = 2e-3):
+    """Mean depth gauge against roughness coefficient, with classes and the asphalt target."""
+    fig, ax = plt.subplots(figsize=(7.0, 4.4))
+    phi = np.geomspace(1e-8, 1e-3, 200)
+    ax.loglog(phi * 1e6, rel.depth_gauge(phi) * 1e3, color="C0",
+              label=f"d = {rel.coefficient:.4g} Phi^{rel.exponent:.3g}")
+    lo, hi = rel.coefficient_ci95
+    ax.fill_between(phi * 1e6, lo * phi ** rel.exponent * 1e3, hi * phi ** rel.exponent * 1e3,
+                    color="C0", alpha=0.25, label="95 % confidence")
+    for letter in "ABCDE":
+        upper = surface.class_roughness(letter, "upper", waviness=2.0)
+        ax.axvline(upper * 1e6, color="0.7", lw=0.8, ls="--")
+        mean = surface.class_roughness(letter, "mean", waviness=2.0)
+        ax.text(mean * 1e6, rel.depth_gauge(1e-8) * 1e3 * 1.3, letter,
+                ha="center", fontsize=9, color="0.35")
+    ax.axhline(asphalt_depth_m * 1e3, color="C2", ls=":", label="asphalt at best (2 mm)")
+    if floor_phi_m3:
+        ax.plot([floor_phi_m3 * 1e6], [rel.depth_gauge(floor_phi_m3) * 1e3], "o", color="C3",
+                label="default floor")
+    ax.set_xlabel("roughness coefficient Phi_h(1 rad/m), cm^3")
+    ax.set_ylabel(f"mean depth gauge over {rel.length_m:g} m, mm")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    return fig
+
+
+def weightings():
+    """|W(f)| of the ISO 2631-1 frequency weightings."""
+    fig, ax = plt.subplots(figsize=(7.0, 4.4))
+    f = np.geomspace(0.01, 400.0, 600)
+    for name in perception.WEIGHTINGS:
+        ax.loglog(f, perception.weighting_factor(name, f), label=name)
+    ax.set_ylim(1e-3, 2.0)
+    ax.set_xlabel("frequency, Hz")
+    ax.set_ylabel("|W(f)|")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, ncol=3)
+    return fig
