@@ -59,3 +59,133 @@ def test_console_script_runs_without_traceback(tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 1
     assert "Traceback" not in proc.stderr and "neither a preset" in proc.stderr
+
+
+# ---- surface --------------------------------------------------------------------------------
+
+
+def test_surface_generate_analyze_depth_gauge_round_trip(capsys, tmp_path):
+    """A generated class-B profile is analysed back to its roughness and class (physics within
+    the Welch estimate's spread, ~4 % 1-sigma for this record: 6-sigma bound used)."""
+    f = tmp_path / "p.csv"
+    code, out, _ = run_cli(capsys, "surface", "generate", "--class", "B", "--length", "2000", "--dx", "0.02",
+                           "--seed", "3", "--out", str(f), "--json")
+    assert code == 0, out
+    gen = json.loads(out)
+    assert gen["iso8608_class"] == "B" and f.exists()
+    code, out, _ = run_cli(capsys, "surface", "analyze", str(f), "--json")
+    assert code == 0
+    res = json.loads(out)
+    assert set(res) >= {"roughness_coefficient_m3", "waviness", "iso8608_class", "rms_m", "fit"}
+    assert res["roughness_coefficient_m3"] == pytest.approx(gen["roughness_coefficient_m3"], rel=0.25)
+    assert res["waviness"] == pytest.approx(2.0, abs=0.2)
+    assert res["iso8608_class"] == "B"
+    code, out, _ = run_cli(capsys, "surface", "depth-gauge", str(f), "--length", "4", "--json")
+    dg = json.loads(out)
+    assert code == 0 and dg["method"] == "chord"
+    assert dg["depth_gauge_mean_m"] <= dg["depth_gauge_p95_m"] <= dg["depth_gauge_max_m"]
+    # mean depth gauge of a w=2 profile scales with sqrt(Phi): about 2.1 mm * sqrt(Phi / 1 cm^3)
+    # at 1 cm sampling (Brownian-bridge limit pi*sqrt(L/8) = 2.22 m^-1/2 for dx -> 0); at 2 cm
+    # spacing and for one profile allow 20 %.
+    expected = 2.1 * math.sqrt(gen["roughness_coefficient_m3"])
+    assert dg["depth_gauge_mean_m"] == pytest.approx(expected, rel=0.2)
+
+
+def test_surface_generate_2d_window(capsys, tmp_path):
+    f = tmp_path / "s.npz"
+    code, out, _ = run_cli(capsys, "surface", "generate", "--roughness", "4e-6", "--size", "6x4", "--dx", "0.05",
+                           "--seed", "1", "--out", str(f), "--json")
+    assert code == 0, out
+    with np.load(f) as data:
+        assert data["z_m"].shape == (data["y_m"].size, data["x_m"].size) == (80, 120)
+        assert np.all(np.isfinite(data["z_m"]))
+    code, out, _ = run_cli(capsys, "surface", "depth-gauge", str(f), "--length", "2", "--json")
+    assert code == 0 and json.loads(out)["depth_gauge_max_m"] > 0
+
+
+def test_surface_relation_json(capsys):
+    code, out, _ = run_cli(capsys, "surface", "relation", "--json")
+    rel = json.loads(out)
+    assert code == 0
+    assert rel["exponent"] == pytest.approx(0.5)
+    lo, hi = rel["coefficient_ci95"]
+    assert lo <= rel["coefficient"] <= hi
+    # Brownian-bridge bound (continuous limit) from above, sampling reduces it by a few %
+    assert 0.85 * math.pi * math.sqrt(4 / 8) < rel["coefficient"] < math.pi * math.sqrt(4 / 8)
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["surface", "generate", "--roughness", "-1e-6", "--length", "10", "--seed", "1", "--out", "x.csv"],
+         ["--roughness", "non-negative"]),
+        (["surface", "generate", "--class", "Q", "--length", "10", "--seed", "1", "--out", "x.csv"], ["Q"]),
+        (["surface", "generate", "--class", "A", "--seed", "1", "--out", "x.csv"], ["--length"]),
+        (["surface", "generate", "--class", "A", "--size", "3by4", "--seed", "1", "--out", "x.npz"], ["LXxLY"]),
+        (["surface", "depth-gauge", "missing.csv"], ["not found"]),
+    ],
+)
+def test_surface_bad_arguments(capsys, tmp_path, monkeypatch, args, words):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run_cli(capsys, *args)
+    assert_user_error(code, out, err, *words)
+
+
+def test_surface_analyze_bad_files(capsys, tmp_path):
+    ragged = tmp_path / "r.csv"
+    ragged.write_text("x_m,z_m\n0,0\n0.1,0.2,7\n")
+    code, out, err = run_cli(capsys, "surface", "analyze", str(ragged))
+    assert_user_error(code, out, err, "r.csv")
+    nocol = tmp_path / "c.csv"
+    nocol.write_text("x,z\n0,0\n1,1\n")
+    code, out, err = run_cli(capsys, "surface", "analyze", str(nocol))
+    assert_user_error(code, out, err, "x_m")
+    short = tmp_path / "s.csv"
+    short.write_text("x_m,z_m\n" + "".join(f"{i * 0.1},{0.001 * (i % 3)}\n" for i in range(30)))
+    code, out, err = run_cli(capsys, "surface", "analyze", str(short))
+    assert_user_error(code, out, err)
+
+
+# ---- vibration ------------------------------------------------------------------------------
+
+
+def test_vibration_evaluate_sine(capsys, tmp_path):
+    """A 4 Hz vertical sine of 0.1 m/s^2 amplitude: weighted r.m.s. = |Wk(4 Hz)| 0.1/sqrt(2)."""
+    from wmds.perception import weighting_factor
+
+    t = np.arange(0.0, 30.0, 0.001)
+    f = tmp_path / "v.csv"
+    f.write_text("t_s,a_z_mps2\n" + "".join(f"{a:.6f},{b:.9f}\n" for a, b in zip(t, 0.1 * np.sin(2 * np.pi * 4 * t))))
+    code, out, _ = run_cli(capsys, "vibration", "evaluate", str(f), "--json")
+    assert code == 0
+    res = json.loads(out)
+    expected = float(weighting_factor("Wk", 4.0)) * 0.1 / math.sqrt(2)
+    assert res["weighted_rms_mps2"]["z"] == pytest.approx(expected, rel=0.02)  # filter start-up
+    assert res["share_above_threshold"] > 0.9
+    assert set(res) >= {"weighted_rms_mps2", "total_vibration_value_max_mps2", "share_above_threshold"}
+
+
+def test_vibration_bad_file(capsys, tmp_path):
+    f = tmp_path / "v.csv"
+    f.write_text("t_s,a_z_mps2\n0,1\n0.001,nan\n0.002,1\n")
+    code, out, err = run_cli(capsys, "vibration", "evaluate", str(f))
+    assert_user_error(code, out, err, "a_z_mps2")
+
+
+# ---- main job -------------------------------------------------------------------------------
+
+
+def test_run_writes_report_and_summary(capsys, tmp_path):
+    out_dir = tmp_path / "out"
+    code, out, _ = run_cli(capsys, "run", "--out", str(out_dir), "--json")
+    assert code == 0
+    summary = json.loads(out)
+    assert json.loads((out_dir / "summary.json").read_text())["design"] == "morpheus"
+    html = (out_dir / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= 5 and "<script src" not in html
+    floor = summary["floor"]
+    # the generated default floor is recognised as what it was built to be (class A, w = 2)
+    assert floor["estimated_iso8608_class"] == floor["iso8608_class"] == "A"
+    assert floor["estimated_roughness_coefficient_m3"] == pytest.approx(floor["roughness_coefficient_m3"], rel=0.2)
+    assert floor["depth_gauge_4m_mean_m"] == pytest.approx(floor["depth_gauge_4m_predicted_mean_m"], rel=0.15)
+    assert not list(out_dir.glob(".*part*"))  # no temporary files left behind

@@ -162,3 +162,24 @@ def test_driving_area_polygon():
     data["driving_area"] = {"shape": "polygon", "vertices_m": [[1, 1], [2, 1], [2, 2]]}
     with pytest.raises(DesignError, match="start point"):
         design_from_dict(data)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_every_preset_key_is_documented(name):
+    from pathlib import Path
+
+    doc = Path(__file__).resolve().parents[1] / "docs" / "parameters.md"
+    if not doc.exists():
+        pytest.skip("docs/parameters.md not in this tree")
+    text = doc.read_text()
+
+    def keys(d, prefix=""):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                yield from keys(v, f"{prefix}{k}.")
+            else:
+                yield f"{prefix}{k}"
+
+    missing = [k for k in keys(tomllib.loads(preset_text(name)))
+               if k not in ("schema_version", "name", "description") and f"`{k}`" not in text]
+    assert not missing, f"keys of {name} not in docs/parameters.md: {missing}"

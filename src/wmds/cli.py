@@ -18,6 +18,7 @@ from rich.console import Console
 from rich.text import Text
 
 from wmds._errors import ParameterError, WmdsError
+from wmds._io import json_default
 
 app = typer.Typer(
     name="wmds",
@@ -41,17 +42,7 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object ins
 
 
 def _print_json(data: Any) -> None:
-    sys.stdout.write(json.dumps(data, indent=2, allow_nan=False, default=_json_default) + "\n")
-
-
-def _json_default(obj: Any) -> Any:
-    import numpy as np
-
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+    sys.stdout.write(json.dumps(data, indent=2, allow_nan=False, default=json_default) + "\n")
 
 
 # --------------------------------------------------------------------------------------------
@@ -214,12 +205,19 @@ def surface_generate(
 
 
 def _read_surface_rows(path: Path):
-    """Profiles to analyse: a 1-D file, or the rows of a 2-D .npz window."""
+    """Profile to analyse: a 1-D file, or the rows (x direction) of a 2-D .npz window joined
+    with one NaN gap between rows, so estimation and depth gauge never span two rows."""
+    import numpy as np
+
     from wmds import surface
 
     if path.suffix.lower() == ".npz":
         x, _y, z = surface.load_surface_npz(path)
-        return x, z
+        if x.size < 2:
+            raise ParameterError(f"{path}: the window needs at least two points in x")
+        dx = float(x[1] - x[0])
+        rows = np.hstack([z, np.full((z.shape[0], 1), np.nan)]).ravel()[:-1]
+        return np.arange(rows.size) * dx, rows
     return surface.read_profile(path)
 
 

@@ -12,7 +12,7 @@ import numpy as np
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from wmds import __version__, perception, surface
-from wmds._io import atomic_write_text
+from wmds._io import atomic_write_text, json_default
 from wmds.design import Design, load_design, preset_names
 from wmds.report import _figures as figures
 from wmds.report._html import Section, Table, figure_from_matplotlib, write_report
@@ -180,14 +180,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         write_report(out_dir / "report.html", f"wmds report: {design.name}", sections,
                      {"wmds": __version__, "design": design.name, "floor seed": str(seed)})
         summary["elapsed_s"] = time.perf_counter() - t0
-        atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, default=_plain) + "\n")
+        atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, default=json_default) + "\n")
         bar.update(task, advance=1)
     return summary
 
-
-def _plain(obj: Any) -> Any:
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")

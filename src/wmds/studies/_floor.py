@@ -101,7 +101,7 @@ def floor_overview(
         x0, y0 = -0.5 * cut_length_m * np.cos(ang) + 3.0 * k, -0.5 * cut_length_m * np.sin(ang) - 2.0 * k
         z = field.height(x0 + s * np.cos(ang), y0 + s * np.sin(ang))
         analyses.append(surface.analyze_profile(s, z))
-        depth_windows.append(surface.depth_gauge(z, dx_m, length_m=depth_gauge_length_m).windows_m)
+        depth_windows.append(surface.depth_gauge(z, dx_m, length_m=depth_gauge_length_m).depths_m)
     omega = analyses[0].omega
     phi_mean = np.mean([a.phi for a in analyses], axis=0)
     windows = np.concatenate(depth_windows)
