@@ -189,3 +189,16 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
     assert floor["estimated_roughness_coefficient_m3"] == pytest.approx(floor["roughness_coefficient_m3"], rel=0.2)
     assert floor["depth_gauge_4m_mean_m"] == pytest.approx(floor["depth_gauge_4m_predicted_mean_m"], rel=0.15)
     assert not list(out_dir.glob(".*part*"))  # no temporary files left behind
+
+
+def test_surface_generate_opencrg_matches_npz(capsys, tmp_path):
+    crg = pytest.importorskip("pyopencrg")
+    args = ["surface", "generate", "--class", "C", "--size", "3x2", "--dx", "0.05", "--seed", "4"]
+    assert run_cli(capsys, *args, "--out", str(tmp_path / "s.npz"))[0] == 0
+    assert run_cli(capsys, *args, "--out", str(tmp_path / "s.crg"))[0] == 0
+    with np.load(tmp_path / "s.npz") as data:
+        x, y, z = data["x_m"], data["y_m"], data["z_m"]
+    road = crg.read(tmp_path / "s.crg")
+    # the CRG road's heights at the grid points are the window's heights (float32 file format)
+    zz = road.xy_to_z(x[None, 7:50], y[5:30, None] + 0 * x[None, 7:50])
+    assert np.allclose(zz, z[5:30, 7:50], atol=1e-6 * np.abs(z).max() + 1e-9)

@@ -145,7 +145,7 @@ def _parse_size(size: str) -> tuple[float, float]:
 
 @surface_app.command("generate")
 def surface_generate(
-    out_file: Annotated[Path, typer.Option("--out", help="Output: .csv (1-D profile) or .npz (2-D window).")],
+    out_file: Annotated[Path, typer.Option("--out", help="Output: .csv/.parquet (1-D profile), .npz or .crg (2-D window).")],
     seed: Annotated[int, typer.Option(help="Random seed.")],
     roughness: Annotated[Optional[float], typer.Option(
         help="Roughness coefficient Phi_h(1 rad/m) in m^3 (1 cm^3 = 1e-6).")] = None,
@@ -181,8 +181,8 @@ def surface_generate(
         info = {"kind": "profile", "samples": int(x.size), "length_m": float(x[-1] - x[0] + dx)}
         rms = float(np.std(z))
     else:
-        if suffix != ".npz":
-            raise ParameterError(f"--out {out_file}: a 2-D window is written as .npz")
+        if suffix not in (".npz", ".crg"):
+            raise ParameterError(f"--out {out_file}: a 2-D window is written as .npz (or .crg, OpenCRG)")
         lx, ly = _parse_size(size)
         nx, ny = int(round(lx / dx)), int(round(ly / dx))
         if nx * ny > 60e6:
@@ -193,7 +193,10 @@ def surface_generate(
         field = surface.SurfaceField(phi0, waviness, seed=seed, omega_max=math.pi / dx)
         xs, ys = np.arange(nx) * dx, np.arange(ny) * dx
         z = field.window(xs, ys)
-        surface.save_surface_npz(out_file, xs, ys, z)
+        if suffix == ".crg":
+            surface.save_surface_crg(out_file, xs, ys, z)
+        else:
+            surface.save_surface_npz(out_file, xs, ys, z)
         info = {"kind": "surface", "nx": nx, "ny": ny}
         rms = float(np.std(z))
     result = {"out": str(out_file), "roughness_coefficient_m3": phi0, "waviness": waviness,

@@ -69,4 +69,7 @@ __all__ += [
     "track_coherence",
     "wheel_track_heights",
 ]
+from wmds.surface._crg import save_surface_crg
+
+__all__ += ["save_surface_crg"]
 # --- end 2-D ---
