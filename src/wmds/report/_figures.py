@@ -14,6 +14,17 @@ from wmds import perception, surface  # noqa: E402
 _CLASS_LETTERS = "ABCDEFGH"
 
 
+def _log_bins(x: np.ndarray, y: np.ndarray, per_decade: int = 10) -> tuple[np.ndarray, np.ndarray]:
+    """Averages of y in logarithmic bands of x (geometric band centres), empty bands dropped."""
+    lo, hi = np.floor(np.log10(x.min()) * per_decade), np.ceil(np.log10(x.max()) * per_decade)
+    edges = 10.0 ** (np.arange(lo, hi + 1) / per_decade)
+    idx = np.digitize(x, edges)
+    bands = np.unique(idx)
+    xc = np.sqrt(edges[bands - 1] * edges[bands])
+    yc = np.array([y[idx == i].mean() for i in bands])
+    return xc, yc
+
+
 def floor_psd(ov, *, asphalt_phi_m3: float | None = None):
     """Estimated displacement PSD of the floor's cuts against the ISO 8608 classes."""
     fig, ax = plt.subplots(figsize=(7.5, 4.6))
@@ -25,8 +36,10 @@ def floor_psd(ov, *, asphalt_phi_m3: float | None = None):
         ax.loglog(om, surface.roughness_psd(om, upper, 2.0), color="0.6", lw=0.8, ls="--")
         ax.text(om[-1] * 1.05, surface.roughness_psd(om[-1], upper, 2.0), f"{letter}/{chr(ord(letter) + 1)}",
                 fontsize=7, color="0.4", va="center")
-    ax.loglog(omega[keep], ov.phi_estimated_m3[keep], color="C0", lw=1.0,
-              label=f"estimated, mean of {len(ov.cut_roughness_m3)} cuts")
+    ax.loglog(omega[keep], ov.phi_estimated_m3[keep], color="C0", lw=0.5, alpha=0.35)
+    ob, pb = _log_bins(omega[keep], ov.phi_estimated_m3[keep], per_decade=10)
+    ax.loglog(ob, pb, "o-", color="C0", ms=3, lw=1.2,
+              label=f"estimated, mean of {len(ov.cut_roughness_m3)} cuts (tenth-decade bands)")
     ax.loglog(om, surface.roughness_psd(om, ov.roughness_coefficient_m3, ov.waviness), color="C3", lw=1.5,
               label=f"specified: {ov.roughness_coefficient_m3 * 1e6:.3g} cm^3, w = {ov.waviness:g}")
     if asphalt_phi_m3:
