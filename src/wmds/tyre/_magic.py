@@ -1,0 +1,189 @@
+"""The MF 5.2 Magic Formula as a frozen parameter set (:class:`MagicFormula`) and its outputs."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from types import MappingProxyType
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wmds._errors import InputFileError, ParameterError
+from wmds.tyre._kernels import PARAMETER_DEFAULTS, PARAMETER_INDEX, PARAMETER_NAMES, mf52_eval
+from wmds.tyre._tir import read_tir
+
+_OUTPUTS = ("Fx", "Fy", "Mz", "Mx", "My", "Kxk", "Kya", "sigmax", "sigmay", "Re", "mux", "muy")
+
+# MF 5.2 files name the camber scalings LGAY/LGAZ; MFeval (MF 6.1 naming) uses LKYC/LKZC.
+_ALIASES = {"LKYC": "LGAY", "LKZC": "LGAZ"}
+
+
+@dataclass(frozen=True)
+class TyreForces:
+    """Steady-state tyre forces and moments in the ISO-W (TYDEX W) contact-patch axes.
+
+    All arrays have the broadcast shape of the inputs.
+
+    Attributes
+    ----------
+    Fx, Fy : ndarray, N
+        Longitudinal and lateral force (ISO-W: positive slip angle gives negative Fy).
+    Mz : ndarray, N·m
+        Self-aligning moment.
+    Mx, My : ndarray, N·m
+        Overturning and rolling-resistance moment.
+    Kxk : ndarray, N
+        Longitudinal slip stiffness dFx0/dkappa at kappa = -SHx.
+    Kya : ndarray, N/rad
+        Cornering stiffness dFy0/dalpha* (negative in ISO-W).
+    sigmax, sigmay : ndarray, m
+        Longitudinal and lateral relaxation lengths.
+    Re : ndarray, m
+        Effective rolling radius.
+    mux, muy : ndarray, -
+        Peak friction coefficients (zero where Fz = 0).
+    """
+
+    Fx: NDArray[np.float64]
+    Fy: NDArray[np.float64]
+    Mz: NDArray[np.float64]
+    Mx: NDArray[np.float64]
+    My: NDArray[np.float64]
+    Kxk: NDArray[np.float64]
+    Kya: NDArray[np.float64]
+    sigmax: NDArray[np.float64]
+    sigmay: NDArray[np.float64]
+    Re: NDArray[np.float64]
+    mux: NDArray[np.float64]
+    muy: NDArray[np.float64]
+
+
+def _data_path(name: str) -> Path:
+    return Path(str(resources.files("wmds.tyre") / "data" / name))
+
+
+@dataclass(frozen=True)
+class MagicFormula:
+    """Parameters of an MF 5.2 Magic Formula tyre (steady state, MFeval useMode 221).
+
+    Use :meth:`from_tir` or :meth:`morpheus_solid`; :meth:`forces` evaluates it,
+    :meth:`as_array` gives the flat parameter array of the numba kernel
+    ``wmds.tyre._kernels.mf52_forces``.
+
+    Attributes
+    ----------
+    coefficients : Mapping[str, float]
+        Every coefficient the model evaluates (upper-case .tir names, SI units), read-only;
+        absent optional ones take their neutral defaults (scalings 1, MF 6.1 extras 0,
+        PKY4 = 2 which is MF 5.2's fixed factor).
+    name : str
+        Where the parameters came from (file path).
+    fittyp : int
+        FITTYP of the source file (6 or 21: MF 5.2).
+    """
+
+    coefficients: Mapping[str, float]
+    name: str = "<user>"
+    fittyp: int = 6
+    _array: NDArray[np.float64] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        missing = [n for n in PARAMETER_NAMES if n not in self.coefficients and n not in PARAMETER_DEFAULTS]
+        if missing:
+            raise ParameterError(f"MagicFormula: coefficient(s) missing: {', '.join(missing)}")
+        unknown = [k for k in self.coefficients if k not in PARAMETER_INDEX]
+        if unknown:
+            raise ParameterError(
+                f"MagicFormula: unknown coefficient(s) {', '.join(unknown)}; known: see PARAMETER_NAMES"
+            )
+        full = {n: float(self.coefficients.get(n, PARAMETER_DEFAULTS.get(n, 0.0))) for n in PARAMETER_NAMES}
+        for key in ("FNOMIN", "UNLOADED_RADIUS", "LONGVL", "VERTICAL_STIFFNESS"):
+            if not full[key] > 0.0:
+                raise ParameterError(f"MagicFormula: {key} must be positive, got {full[key]!r}")
+        bad = [n for n, v in full.items() if not np.isfinite(v)]
+        if bad:
+            raise ParameterError(f"MagicFormula: non-finite coefficient(s) {', '.join(bad)}")
+        object.__setattr__(self, "coefficients", MappingProxyType(full))
+        arr = np.array([full[n] for n in PARAMETER_NAMES], dtype=np.float64)
+        arr.setflags(write=False)
+        object.__setattr__(self, "_array", arr)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_tir(cls, path: str | os.PathLike) -> MagicFormula:
+        """Read an MF 5.2 ``.tir`` file (see :func:`read_tir` for the accepted format).
+
+        Raises
+        ------
+        wmds.InputFileError
+            Missing/unreadable file, unsupported FITTYP, missing or non-numeric coefficient.
+        """
+        values = read_tir(path)
+        coeffs: dict[str, float] = {}
+        for n in PARAMETER_NAMES:
+            key = n if n in values else _ALIASES.get(n)
+            if key is not None and key in values:
+                coeffs[n] = float(values[key])
+        try:
+            return cls(coeffs, name=str(path), fittyp=int(values["FITTYP"]))
+        except ParameterError as exc:
+            raise InputFileError(f"{path}: {exc}") from None
+
+    @classmethod
+    def morpheus_solid(cls) -> MagicFormula:
+        """The shipped [chosen] estimate of MORPHEUS's Gumasol Softy solid tyre (``data/morpheus_solid.tir``)."""
+        return cls.from_tir(_data_path("morpheus_solid.tir"))
+
+    def replace(self, **coefficients: float) -> MagicFormula:
+        """A copy with some coefficients changed (upper-case names), e.g. ``replace(PHX1=0.0)``."""
+        unknown = [k for k in coefficients if k not in PARAMETER_INDEX]
+        if unknown:
+            raise ParameterError(f"MagicFormula.replace: unknown coefficient(s) {', '.join(unknown)}")
+        return MagicFormula({**self.coefficients, **coefficients}, name=self.name, fittyp=self.fittyp)
+
+    def __getitem__(self, name: str) -> float:
+        return self.coefficients[name.upper()]
+
+    def as_array(self) -> NDArray[np.float64]:
+        """Flat float64 parameter array for the numba kernels (order: ``PARAMETER_NAMES``)."""
+        return self._array.copy()
+
+    # ------------------------------------------------------------------ evaluation
+    def forces(
+        self,
+        fz: ArrayLike,
+        kappa: ArrayLike,
+        alpha: ArrayLike,
+        gamma: ArrayLike = 0.0,
+        vx: ArrayLike = 10.0,
+    ) -> TyreForces:
+        """Steady-state MF 5.2 forces and moments, ISO-W axes (inputs broadcast).
+
+        Semantics of MFeval's useMode 221: no limit checks, no low-speed reduction,
+        alpha* = tan(alpha)·sign(vx), gamma* = sin(gamma), no turn slip, nominal pressure;
+        combined slip as in MF 5.2 (Pacejka, Tyre and Vehicle Dynamics, §4.3.2).
+
+        Parameters
+        ----------
+        fz : array_like, N
+            Vertical load; negative values are taken as zero (lift-off: zero forces).
+        kappa : array_like, -
+            Longitudinal slip, -(Vx - Omega·Re)/|Vx|.
+        alpha : array_like, rad
+            Slip angle, tan(alpha) = Vsy/|Vx| (positive alpha gives negative Fy).
+        gamma : array_like, rad
+            Inclination (camber) angle.
+        vx : array_like, m/s
+            Longitudinal speed of the wheel centre; its sign flips Fx0/Fy0 (driving backwards),
+            it enters cos(alpha') of Mz and My; nothing is divided by it.
+        """
+        args = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in (fz, kappa, alpha, gamma, vx)))
+        shape = args[0].shape
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = mf52_eval(self._array, *args)
+        arrays = {k: np.broadcast_to(np.asarray(v, dtype=np.float64), shape).copy() for k, v in zip(_OUTPUTS, out)}
+        return TyreForces(**arrays)

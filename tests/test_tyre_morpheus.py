@@ -1,0 +1,59 @@
+"""The shipped [chosen] MORPHEUS solid-tyre estimate has the properties docs/tyre.md documents."""
+
+from __future__ import annotations
+
+from importlib import resources
+
+import numpy as np
+import pytest
+
+from wmds.tyre import MagicFormula, read_tir
+
+FZ0 = 1302.0 * 9.80665 / 3  # static load per wheel, N
+
+
+@pytest.fixture(scope="module")
+def tyre() -> MagicFormula:
+    return MagicFormula.morpheus_solid()
+
+
+def test_file_is_documented_estimate():
+    text = (resources.files("wmds.tyre") / "data" / "morpheus_solid.tir").read_text()
+    assert "[chosen]" in text
+    vals = read_tir(str(resources.files("wmds.tyre") / "data" / "morpheus_solid.tir"))
+    section = ""
+    for line in text.splitlines():  # every value outside [MDI_HEADER]/[UNITS] carries its reason
+        if line.startswith("["):
+            section = line
+        elif "=" in line and section not in ("[MDI_HEADER]", "[UNITS]"):
+            assert "$" in line, line
+    assert vals["UNLOADED_RADIUS"] == 0.15 and vals["WIDTH"] == 0.075
+    assert vals["VERTICAL_STIFFNESS"] == 1.036e6
+    assert vals["FNOMIN"] == pytest.approx(FZ0, rel=0.01)
+
+
+@pytest.mark.parametrize("load", [0.5, 1.0, 1.5])
+def test_peaks_slips_and_stiffness(tyre, load):
+    fz = load * FZ0
+    k = np.linspace(-1, 1, 40001)
+    fx = tyre.forces(fz, k, 0.0, 0.0, 5.0).Fx
+    assert fx.max() / fz == pytest.approx(0.8, rel=1e-3)  # mu_x ~ 0.8 [V]
+    assert -fx.min() / fz == pytest.approx(0.8, rel=1e-3)
+    assert 0.12 <= k[np.argmax(fx)] <= 0.25
+    a = np.linspace(-1.2, 1.2, 48001)
+    f = tyre.forces(fz, 0.0, a, 0.0, 5.0)
+    assert -f.Fy.min() / fz == pytest.approx(0.8, rel=1e-3)  # mu_y ~ 0.8, ISO-W: Fy < 0 for alpha > 0
+    assert 0.20 <= a[np.argmin(f.Fy)] <= 0.35  # large peak slip angle (documented 0.20-0.35 rad)
+    kya = float(tyre.forces(fz, 0.0, 0.0).Kya)
+    assert 8.0 <= -kya / fz <= 12.0  # cornering stiffness per load, documented 8-12 /rad
+    assert -kya / fz <= 12.0 < 15.0  # below pneumatic passenger-car tyres (~15-20 /rad)
+
+
+def test_friction_circle_and_small_relaxation(tyre):
+    K, A = np.meshgrid(np.linspace(-1, 1, 201), np.linspace(-1.2, 1.2, 201))
+    for load in (0.25, 0.5, 1.0, 1.5):
+        f = tyre.forces(load * FZ0, K, A, 0.0, 5.0)
+        assert np.hypot(f.Fx, f.Fy).max() <= 0.8 * load * FZ0 * (1 + 1e-9)
+    f = tyre.forces(FZ0, 0.0, 0.0)
+    assert 0.01 <= float(f.sigmax) <= 0.05 and 0.01 <= float(f.sigmay) <= 0.05
+    assert float(f.Re) == pytest.approx(0.15 - FZ0 / 1.036e6 / 3, rel=1e-3)
