@@ -202,3 +202,49 @@ def test_surface_generate_opencrg_matches_npz(capsys, tmp_path):
     # the CRG road's heights at the grid points are the window's heights (float32 file format)
     zz = road.xy_to_z(x[None, 7:50], y[5:30, None] + 0 * x[None, 7:50])
     assert np.allclose(zz, z[5:30, 7:50], atol=1e-6 * np.abs(z).max() + 1e-9)
+
+
+# ---- scenario -------------------------------------------------------------------------------
+
+
+def test_scenario_urban_and_stats(capsys, tmp_path):
+    f = tmp_path / "u.parquet"
+    code, out, _ = run_cli(capsys, "scenario", "urban", "--minutes", "3", "--seed", "2", "--out", str(f), "--json")
+    assert code == 0
+    gen = json.loads(out)
+    assert gen["duration_s"] == pytest.approx(180.0)
+    code, out, _ = run_cli(capsys, "scenario", "stats", str(f), "--json")
+    stats = json.loads(out)
+    assert code == 0 and stats["distance_m"] == pytest.approx(gen["distance_m"], rel=1e-6)
+    # urban speed limits hold: never above 50 km/h
+    assert stats["max_speed_mps"] <= 50 / 3.6 + 1e-9
+
+
+def test_scenario_manoeuvre_turn_90_physics(capsys, tmp_path):
+    """A 90 deg turn of radius R at v: a_y = v^2/R on the arc and the heading turns by pi/2."""
+    import pandas as pd
+
+    f = tmp_path / "t.csv"
+    code, _, _ = run_cli(capsys, "scenario", "manoeuvre", "turn-90", "--radius", "12", "--target-speed", "6",
+                         "--out", str(f))
+    assert code == 0
+    d = pd.read_csv(f)
+    assert d["a_y_mps2"].abs().max() == pytest.approx(6.0**2 / 12.0, rel=1e-3)
+    dt = d["t_s"].iloc[1] - d["t_s"].iloc[0]
+    assert d["yaw_rate_radps"].sum() * dt == pytest.approx(math.pi / 2, abs=2e-3)
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["scenario", "manoeuvre", "turn-90", "--speed", "3", "--out", "t.csv"], ["--speed", "--radius"]),
+        (["scenario", "manoeuvre", "wheelie", "--out", "t.csv"], ["wheelie", "turn-90"]),
+        (["scenario", "urban", "--minutes", "-1", "--out", "u.csv"], ["--minutes"]),
+        (["scenario", "urban", "--minutes", "1", "--out", "u.txt"], [".csv", ".parquet"]),
+        (["scenario", "stats", "missing.csv"], ["not found"]),
+    ],
+)
+def test_scenario_bad_arguments(capsys, tmp_path, monkeypatch, args, words):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run_cli(capsys, *args)
+    assert_user_error(code, out, err, *words)

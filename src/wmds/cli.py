@@ -31,7 +31,10 @@ design_app = typer.Typer(help="Simulator designs: list, show and check.", no_arg
 surface_app = typer.Typer(help="Driving surfaces (ISO 8608): generate, analyze, depth gauge.",
                           no_args_is_help=True)
 vibration_app = typer.Typer(help="Whole-body vibration (ISO 2631-1).", no_args_is_help=True)
+scenario_app = typer.Typer(help="Driving scenarios: urban parcours, manoeuvres, statistics.",
+                           no_args_is_help=True)
 app.add_typer(design_app, name="design")
+app.add_typer(scenario_app, name="scenario")
 app.add_typer(surface_app, name="surface")
 app.add_typer(vibration_app, name="vibration")
 
@@ -285,6 +288,109 @@ def surface_relation(
             f"mean depth gauge over {length:g} m = {result['coefficient']:.4g} [{lo:.4g}, {hi:.4g}] "
             f"* Phi_m3^{result['exponent']:.3g}  ({result['samples']} profiles)"
         )
+
+
+# --------------------------------------------------------------------------------------------
+# wmds scenario
+# --------------------------------------------------------------------------------------------
+
+# CLI options of each manoeuvre: (function keyword, CLI option name, default, conversion)
+_MANOEUVRE_OPTIONS: dict[str, list[tuple[str, str, float, Any]]] = {
+    "straight-acceleration": [("a_mps2", "acceleration", 2.0, float), ("target_speed_mps", "target_speed", 10.0, float)],
+    "steering-step": [("speed_mps", "speed", 5.0, float), ("steering_wheel_angle_rad", "steering_deg", 90.0, math.radians)],
+    "lateral-step": [("a_y_mps2", "acceleration", 2.0, float), ("speed_mps", "speed", 0.5, float)],
+    "turn-90": [("target_speed_mps", "target_speed", 8.0, float), ("radius_m", "radius", 10.0, float)],
+    "figure-eight": [("radius_m", "radius", 10.0, float), ("speed_mps", "speed", 5.0, float)],
+    "coasting": [("speed_mps", "speed", 10.0, float)],
+}
+
+
+def _write_motion(motion, out_file: Path) -> None:
+    if out_file.suffix.lower() not in (".csv", ".parquet"):
+        raise ParameterError(f"--out {out_file}: write a scenario as .csv or .parquet")
+    motion.write(out_file)
+
+
+def _print_stats(stats: dict, as_json: bool, header: str) -> None:
+    if as_json:
+        _print_json(stats)
+        return
+    out.print(header)
+    out.print(
+        f"  {stats['duration_s'] / 60:.1f} min, {stats['distance_m'] / 1e3:.2f} km, mean speed "
+        f"{stats['mean_speed_mps'] * 3.6:.1f} km/h (max {stats['max_speed_mps'] * 3.6:.1f}), standstill "
+        f"{100 * stats['standstill_share']:.1f} %"
+    )
+
+
+@scenario_app.command("urban")
+def scenario_urban(
+    out_file: Annotated[Path, typer.Option("--out", help="Output .csv or .parquet.")],
+    minutes: Annotated[float, typer.Option(help="Duration, min.")] = 60.0,
+    seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
+    rate: Annotated[float, typer.Option(help="Sample rate, Hz.")] = 1000.0,
+    as_json: JsonOpt = False,
+) -> None:
+    """Generate the synthetic representative urban parcours (seeded, reproducible)."""
+    from wmds import scenario
+
+    if not (0 < minutes <= 600):
+        raise ParameterError(f"--minutes {minutes}: must be in (0, 600]")
+    if out_file.suffix.lower() not in (".csv", ".parquet"):
+        raise ParameterError(f"--out {out_file}: write a scenario as .csv or .parquet")
+    motion = scenario.urban_parcours(minutes, seed=seed, sample_rate_hz=rate)
+    _write_motion(motion, out_file)
+    _print_stats({"out": str(out_file), **scenario.scenario_stats(motion)}, as_json,
+                 f"wrote {out_file} (urban parcours, seed {seed})")
+
+
+@scenario_app.command("manoeuvre")
+def scenario_manoeuvre(
+    name: Annotated[str, typer.Argument(help="straight-acceleration, steering-step, lateral-step, "
+                                             "turn-90, figure-eight or coasting.")],
+    out_file: Annotated[Path, typer.Option("--out", help="Output .csv or .parquet.")],
+    speed: Annotated[Optional[float], typer.Option(help="Speed, m/s (steering-step 5, lateral-step 0.5, "
+                                                        "figure-eight 5, coasting 10).")] = None,
+    target_speed: Annotated[Optional[float], typer.Option(
+        help="Target speed, m/s (straight-acceleration 10, turn-90 8).")] = None,
+    acceleration: Annotated[Optional[float], typer.Option(
+        help="Acceleration, m/s^2 (straight-acceleration 2, lateral-step 2).")] = None,
+    radius: Annotated[Optional[float], typer.Option(help="Radius, m (turn-90, figure-eight: 10).")] = None,
+    steering_deg: Annotated[Optional[float], typer.Option(help="Steering-wheel step, deg (90).")] = None,
+    rate: Annotated[float, typer.Option(help="Sample rate, Hz.")] = 1000.0,
+    as_json: JsonOpt = False,
+) -> None:
+    """Generate a synthetic manoeuvre (identification and latency experiments)."""
+    from wmds import scenario
+
+    if name not in _MANOEUVRE_OPTIONS:
+        raise ParameterError(f"unknown manoeuvre {name!r}; use one of {', '.join(_MANOEUVRE_OPTIONS)}")
+    given = {"speed": speed, "target_speed": target_speed, "acceleration": acceleration,
+             "radius": radius, "steering_deg": steering_deg}
+    used = {opt for _, opt, _, _ in _MANOEUVRE_OPTIONS[name]}
+    extra = [f"--{k.replace('_', '-')}" for k, v in given.items() if v is not None and k not in used]
+    if extra:
+        raise ParameterError(f"{name} does not take {', '.join(extra)}; it takes "
+                             + ", ".join(f"--{o.replace('_', '-')}" for o in sorted(used)))
+    kwargs = {kw: conv(given[opt] if given[opt] is not None else default)
+              for kw, opt, default, conv in _MANOEUVRE_OPTIONS[name]}
+    motion = scenario.MANOEUVRES[name](**kwargs, sample_rate_hz=rate)
+    _write_motion(motion, out_file)
+    _print_stats({"out": str(out_file), "manoeuvre": name, **scenario.scenario_stats(motion)}, as_json,
+                 f"wrote {out_file} ({name})")
+
+
+@scenario_app.command("stats")
+def scenario_stats_cmd(
+    file: Annotated[Path, typer.Argument(help="Scenario .csv/.parquet (t_s, v_mps, a_x_mps2, a_y_mps2, "
+                                              "yaw_rate_radps).")],
+    as_json: JsonOpt = False,
+) -> None:
+    """Statistics of a scenario: speeds, standstill, acceleration quantiles."""
+    from wmds import scenario
+
+    motion = scenario.VehicleMotion.read(file, sample_rate_hz=None)
+    _print_stats(scenario.scenario_stats(motion), as_json, f"{file}:")
 
 
 # --------------------------------------------------------------------------------------------
