@@ -1,5 +1,5 @@
 """Platform: motion control of the three wheel units (wheel loads, force distribution,
-kinematic steering); the planar platform dynamics follow (04-platform.md)."""
+kinematic steering) and the planar platform dynamics in closed loop (04-platform.md)."""
 
 from wmds.platform._control import (
     ForceDistribution,
@@ -10,12 +10,18 @@ from wmds.platform._control import (
     wheel_frame_forces,
     wheel_velocities,
 )
+from wmds.platform._dynamics import PlatformParams, PlatformResult, simulate_platform
+from wmds.platform._kernels import CHANNELS as PLATFORM_CHANNELS
 
 __all__ = [
+    "PLATFORM_CHANNELS",
     "ForceDistribution",
+    "PlatformParams",
+    "PlatformResult",
     "distribute_forces",
     "kinematic_steering",
     "quasi_static_wheel_loads",
+    "simulate_platform",
     "steering_step_time",
     "wheel_frame_forces",
     "wheel_velocities",
