@@ -189,6 +189,8 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
     assert floor["estimated_roughness_coefficient_m3"] == pytest.approx(floor["roughness_coefficient_m3"], rel=0.2)
     assert floor["depth_gauge_4m_mean_m"] == pytest.approx(floor["depth_gauge_4m_predicted_mean_m"], rel=0.15)
     assert not list(out_dir.glob(".*part*"))  # no temporary files left behind
+    hor = summary["horizontal"]
+    assert hor["scale"] == 0.7 and hor["tracking_rms_mps2"] >= 0 and "left_driving_area" in hor
 
 
 def test_surface_generate_opencrg_matches_npz(capsys, tmp_path):

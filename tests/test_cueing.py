@@ -116,7 +116,7 @@ def test_washout_stays_below_threshold_and_recentres():
     ax = np.where((t > 1) & (t < 4), 2.0, 0.0)  # a pulse leaves the platform moving
     res = ideal_mca(t, ax, 0 * t, 0 * t, params=IdealMcaParams(scale=1.0))
     wo = np.hypot(res["a_washout_x_mps2"], res["a_washout_y_mps2"])
-    assert wo.max() <= 0.1 + 1e-12 < TH.translational_acceleration_mps2
+    assert wo.max() <= IdealMcaParams().washout_acceleration_max_mps2 + 1e-12 < TH.translational_acceleration_mps2
     jerk = np.abs(np.diff(res["a_washout_x_mps2"])) / DT
     assert jerk.max() <= 0.1 * (1 + 1e-9)
     dist = np.hypot(res["x_m"], res["y_m"])

@@ -83,6 +83,66 @@ def run(
 
 
 # --------------------------------------------------------------------------------------------
+# wmds simulate
+# --------------------------------------------------------------------------------------------
+
+
+@app.command()
+def simulate(
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder (platform.parquet, summary.json).")],
+    design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
+    scenario_src: Annotated[str, typer.Option("--scenario", help="Scenario .csv/.parquet, or 'urban'.")] = "urban",
+    minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 10.0,
+    seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
+    scale: Annotated[float, typer.Option(help="Motion scaling factor s.")] = 0.7,
+    record_rate: Annotated[float, typer.Option(help="Sample rate of platform.parquet, Hz.")] = 100.0,
+    as_json: JsonOpt = False,
+) -> None:
+    """Scenario -> motion cueing -> motion control -> platform dynamics at 1 kHz."""
+    from wmds import scenario
+    from wmds._io import atomic_path, atomic_write_text
+    from wmds.design import load_design
+    from wmds.studies import horizontal_run
+
+    d = load_design(design)
+    if not (0.0 < scale <= 2.0):
+        raise ParameterError(f"--scale {scale}: must be in (0, 2]")
+    if scenario_src == "urban":
+        if not (0 < minutes <= 600):
+            raise ParameterError(f"--minutes {minutes}: must be in (0, 600]")
+        with err.status(f"generating {minutes:g} min of urban parcours"):
+            motion = scenario.urban_parcours(minutes, seed=seed)
+    else:
+        motion = scenario.VehicleMotion.read(scenario_src, sample_rate_hz=1000.0)
+    every = max(1, int(round(1.0 / (record_rate * motion.dt_s))))
+    with err.status(f"simulating {motion.duration_s / 60:.1f} min at {1 / motion.dt_s:g} Hz"):
+        result = horizontal_run(d, motion, scale=scale, record_every=every)
+    frame = result.platform.to_frame().astype("float32")
+    frame["t_s"] = result.platform.t_s
+    frame["f_perceived_x_mps2"] = result.perceived_x_mps2.astype("float32")
+    frame["f_perceived_y_mps2"] = result.perceived_y_mps2.astype("float32")
+    frame["a_ref_x_mps2"] = result.demand_x_mps2.astype("float32")
+    frame["a_ref_y_mps2"] = result.demand_y_mps2.astype("float32")
+    with atomic_path(out_dir / "platform.parquet") as tmp:
+        frame.to_parquet(tmp, index=False)
+    summary = {**result.summary, "scenario": scenario_src, "record_rate_hz": 1.0 / (every * motion.dt_s)}
+    atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, default=json_default) + "\n")
+    if as_json:
+        _print_json(summary)
+        return
+    out.print(
+        f"simulated {summary['duration_s'] / 60:.1f} min of {scenario_src} at s = {scale:g} with {d.name} "
+        f"(real-time factor {summary['realtime_factor']:.0f}) -> {out_dir}"
+    )
+    out.print(
+        f"  tracking r.m.s. {summary['tracking_rms_mps2']:.3f} m/s^2, max speed {summary['max_speed_mps']:.2f} m/s, "
+        f"max distance {summary['max_distance_from_origin_m']:.1f} m"
+        + (" (LEFT the driving area)" if summary["left_driving_area"] else "")
+        + f", max friction use {summary['max_friction_utilisation']:.2f}"
+    )
+
+
+# --------------------------------------------------------------------------------------------
 # wmds design
 # --------------------------------------------------------------------------------------------
 

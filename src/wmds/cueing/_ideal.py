@@ -76,7 +76,9 @@ class IdealMcaParams:
     tilt_time_constant_x_s, tilt_time_constant_y_s : float or None, s
         Tilt low-pass time constants; None takes :func:`tilt_time_constants` of ``scale``.
     washout_acceleration_max_mps2 : float, m/s^2
-        Largest washout acceleration, [chosen] 0.1 (below the 0.17 m/s^2 threshold).
+        Largest washout acceleration, [chosen] 0.15 (0.88 of the 0.17 m/s^2 threshold). With
+        0.1 the 60-min urban parcours (seed 0) at s = 0.7 drifts about 200 m from the origin;
+        with 0.15 it stays within about 95 m.
     washout_jerk_max_mps3 : float, m/s^3
         Largest rate of change of the washout acceleration, [chosen] 0.1.
     washout_natural_frequency_radps : float, rad/s
@@ -89,7 +91,7 @@ class IdealMcaParams:
     yaw_scale: float = 1.0
     tilt_time_constant_x_s: float | None = None
     tilt_time_constant_y_s: float | None = None
-    washout_acceleration_max_mps2: float = 0.1
+    washout_acceleration_max_mps2: float = 0.15
     washout_jerk_max_mps3: float = 0.1
     washout_natural_frequency_radps: float = 0.05
     washout_damping_ratio: float = 1.0

@@ -114,3 +114,51 @@ def weightings():
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, ncol=3)
     return fig
+
+
+def horizontal_overview(run):
+    """Trajectory, demanded vs perceived specific force, speed and distance from the origin."""
+    p = run.platform
+    ch, t = p.channels, p.t_s
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    ax = axes[0, 0]
+    ax.plot(ch["x_m"], ch["y_m"], lw=1.0, label="platform")
+    ax.plot(run.mca["x_m"], run.mca["y_m"], lw=0.8, ls="--", color="0.5", label="MCA reference")
+    ax.plot([0], [0], "k+", ms=10)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (earth), m")
+    ax.set_ylabel("y (earth), m")
+    ax.legend(fontsize=8)
+    for k, (axis, label) in enumerate((("x", "longitudinal"), ("y", "lateral"))):
+        ax = axes[0, 1] if k == 0 else axes[1, 0]
+        ax.plot(t, getattr(run, f"demand_{axis}_mps2"), lw=1.0, label="scaled demand s a^V")
+        ax.plot(t, getattr(run, f"perceived_{axis}_mps2"), lw=0.7, alpha=0.8, label="perceived at the head")
+        ax.set_xlabel("t, s")
+        ax.set_ylabel(f"{label} specific force, m/s^2")
+        ax.legend(fontsize=8)
+    ax = axes[1, 1]
+    ax.plot(t, np.hypot(ch["v_x_mps"], ch["v_y_mps"]), lw=1.0, label="speed, m/s")
+    ax2 = ax.twinx()
+    ax2.plot(t, np.hypot(ch["x_m"], ch["y_m"]), lw=1.0, color="C3", label="distance from origin, m")
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("speed, m/s")
+    ax2.set_ylabel("distance from origin, m", color="C3")
+    fig.tight_layout()
+    return fig
+
+
+def wheel_units(run):
+    """Friction utilisation and steering angle of each wheel unit."""
+    p = run.platform
+    ch, t = p.channels, p.t_s
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
+    for i in (1, 2, 3):
+        axes[0].plot(t, ch[f"mu_use{i}"], lw=0.8, label=f"wheel {i}")
+        axes[1].plot(t, np.degrees(ch[f"delta{i}_rad"]), lw=0.8, label=f"wheel {i}")
+    axes[0].axhline(1.0, color="k", lw=0.8, ls=":")
+    axes[0].set_ylabel("friction utilisation |F| / (mu Fz)")
+    axes[1].set_ylabel("steering angle, deg (unwrapped)")
+    axes[1].set_xlabel("t, s")
+    axes[0].legend(fontsize=8, ncol=3)
+    fig.tight_layout()
+    return fig

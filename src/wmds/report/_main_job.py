@@ -16,7 +16,12 @@ from wmds._io import atomic_write_text, json_default
 from wmds.design import Design, load_design, preset_names
 from wmds.report import _figures as figures
 from wmds.report._html import Section, Table, figure_from_matplotlib, write_report
-from wmds.studies import floor_overview
+from wmds.scenario import scenario_stats, urban_parcours
+from wmds.studies import floor_overview, horizontal_run
+
+#: The urban drive of the report's horizontal section [chosen]: short enough for a quick run.
+HORIZONTAL_MINUTES = 3.0
+HORIZONTAL_SCALE = 0.7
 
 #: Best depth gauge over 4 m that asphalt reaches (the theses' target), m.
 ASPHALT_DEPTH_GAUGE_M = 2.0e-3
@@ -103,6 +108,55 @@ def _floor_sections(ov, asphalt_phi: float) -> tuple[Section, dict[str, Any]]:
     return sec, data
 
 
+def _horizontal_section(design: Design, seed: int) -> tuple[Section, dict[str, Any]]:
+    motion = urban_parcours(HORIZONTAL_MINUTES, seed=seed)
+    run = horizontal_run(design, motion, scale=HORIZONTAL_SCALE, record_every=10)
+    s = run.summary
+    stats = scenario_stats(motion)
+    viol = s["threshold_violations"]
+    verdict = (
+        f"{HORIZONTAL_MINUTES:g} min of the synthetic urban parcours (seed {seed}) at scale {HORIZONTAL_SCALE:g}: "
+        f"perceived horizontal specific force tracks the scaled demand with an r.m.s. error of "
+        f"{s['tracking_rms_mps2']:.3f} m/s^2 (the kinematic MCA alone: {s['mca_tracking_rms_mps2']:.3f}); "
+        f"largest friction use {s['max_friction_utilisation']:.2f}; top speed {s['max_speed_mps']:.2f} m/s; "
+        f"farthest {s['max_distance_from_origin_m']:.1f} m from the origin"
+        + (" - the platform LEFT the driving area." if s["left_driving_area"] else " (inside the driving area).")
+    )
+    rows = [
+        ["virtual car: distance, mean speed, standstill",
+         f"{stats['distance_m']:.0f} m, {stats['mean_speed_mps'] * 3.6:.1f} km/h, {100 * stats['standstill_share']:.0f} %"],
+        ["real-time factor of MCA + platform (1 kHz)", f"{s['realtime_factor']:.0f}"],
+        ["tracking r.m.s. (platform / kinematic MCA)",
+         f"{s['tracking_rms_mps2']:.3f} / {s['mca_tracking_rms_mps2']:.3f} m/s^2"],
+        ["largest tilt", f"{math.degrees(s['max_tilt_rad']):.1f} deg"],
+        ["threshold violations (tilt rate, tilt acceleration, washout)",
+         f"{viol['tilt_rate']['count']}, {viol['tilt_acceleration']['count']}, {viol['washout_acceleration']['count']}"],
+        ["demand beyond friction, wheel lift-off", f"{s['beyond_friction_s']:.2f} s, {s['lift_off_s']:.2f} s"],
+        ["largest position error against the MCA reference", f"{s['max_position_error_m']:.3f} m"],
+    ]
+    sec = Section(
+        "Horizontal dynamics: urban drive",
+        verdict=verdict,
+        paragraphs=[
+            "Scenario -> WMDS ideal MCA (scaling, tilt coordination within 6 deg/s and 6 deg/s^2, no "
+            "translational high-pass, washout below the 0.17 m/s^2 threshold) -> motion control (load-"
+            "proportional force distribution, kinematic steering with slip-angle feed-forward) -> planar "
+            "platform with three wheel units and transient Magic Formula tyres, at 1 kHz. The hexapod is "
+            "taken as ideal here (it realises the MCA's tilt exactly). Known limitation: passages through "
+            "standstill, where the wheels re-orient, dominate the tracking error (docs/platform-dynamics.md).",
+        ],
+        tables=[Table("Urban drive", ["quantity", "value"], rows)],
+        figures=[
+            figure_from_matplotlib(figures.horizontal_overview(run),
+                                   "Trajectory; demanded vs perceived specific force; speed and distance"),
+            figure_from_matplotlib(figures.wheel_units(run), "Friction utilisation and steering angles per wheel"),
+        ],
+    )
+    data = {k: v for k, v in s.items() if k != "design"}
+    data.update({"minutes": HORIZONTAL_MINUTES, "seed": seed})
+    return sec, data
+
+
 def _perception_section(design: Design) -> tuple[Section, dict[str, Any]]:
     th = design.perception
     rows = [
@@ -156,7 +210,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
     design = load_design(design_name)
-    steps = ["floor", "relation", "perception", "report"]
+    steps = ["floor", "relation", "horizontal", "perception", "report"]
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
                   disable=not progress, transient=True) as bar:
         task = bar.add_task("wmds run: floor", total=len(steps))
@@ -164,10 +218,12 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         bar.update(task, advance=1, description="wmds run: depth-gauge relation")
         asphalt_phi = float(ov.relation.roughness(ASPHALT_DEPTH_GAUGE_M))
         floor_sec, floor_data = _floor_sections(ov, asphalt_phi)
+        bar.update(task, advance=1, description="wmds run: horizontal dynamics")
+        hor_sec, hor_data = _horizontal_section(design, seed)
         bar.update(task, advance=1, description="wmds run: perception")
         perc_sec, perc_data = _perception_section(design)
         bar.update(task, advance=1, description="wmds run: report")
-        sections = [_design_section(design), floor_sec, perc_sec]
+        sections = [_design_section(design), floor_sec, hor_sec, perc_sec]
         summary = {
             "wmds_version": __version__,
             "design": design.name,
@@ -175,6 +231,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
             "depth_gauge_relation": {**ov.relation.to_dict(),
                                      "asphalt_depth_gauge_m": ASPHALT_DEPTH_GAUGE_M,
                                      "asphalt_roughness_coefficient_m3": asphalt_phi},
+            "horizontal": hor_data,
             "perception": perc_data,
         }
         write_report(out_dir / "report.html", f"wmds report: {design.name}", sections,
