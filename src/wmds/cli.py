@@ -79,6 +79,12 @@ def run(
         f"  depth gauge relation: d = {rel['coefficient']:.4g} * Phi^{rel['exponent']:.3g}; "
         f"asphalt (2 mm) ~ {rel['asphalt_roughness_coefficient_m3'] * 1e6:.3g} cm^3"
     )
+    hor = summary["horizontal"]
+    out.print(
+        f"  urban drive {hor['minutes']:g} min at s = {hor['scale']:g}: tracking r.m.s. {hor['tracking_rms_mps2']:.3f} m/s^2, "
+        f"max friction use {hor['max_friction_utilisation']:.2f}, farthest {hor['max_distance_from_origin_m']:.1f} m"
+        + (" (left the driving area)" if hor["left_driving_area"] else "")
+    )
     out.print(f"  done in {summary['elapsed_s']:.1f} s")
 
 
