@@ -59,10 +59,14 @@ class PlatformParams:
     steer_rate_max_radps : float or None, rad/s
         Override of the rate limit.
     v_blend_mps : float, m/s
-        Below this contact-point speed the wheel is steered towards its wanted force instead of
-        its velocity (linear blend) [chosen 0.1].
+        Below this contact-point speed the wheel is steered towards its share of the
+        feed-forward demand (MCA command and washout, without the feedback terms) instead of its
+        velocity (linear blend) [chosen 0.1].
     f_blend_n : float, N
-        Wanted forces below this magnitude steer with a proportionally smaller weight [chosen 10].
+        Feed-forward wheel forces below this magnitude steer with a proportionally smaller
+        weight [chosen 100: the 20-min parcours at s = 0.7 gives a perceived-tracking r.m.s. of
+        0.14, 0.13, 0.12 m/s^2 for 10, 50, 100 N; steering towards the total demand, feedback
+        included, made the wheels hunt while creeping (0.5 m/s^2)].
     carcass_damping_time_s : float, s
         Kelvin-Voigt damping of the contact-patch deflections: the slips fed to the Magic
         Formula are (u + tau du/dt)/sigma_x and -(v + tau dv/dt)/sigma_y [chosen 2 ms, damping
@@ -101,7 +105,7 @@ class PlatformParams:
     steer_time_fraction: float = 1.05
     steer_rate_max_radps: float | None = None
     v_blend_mps: float = 0.1
-    f_blend_n: float = 10.0
+    f_blend_n: float = 100.0
     carcass_damping_time_s: float = 0.002
     kappa_max: float = 1.0
     alpha_max_rad: float = math.pi / 3
@@ -451,6 +455,8 @@ def reference_step(par, tp, st, ref, dt):
     a_dem = rot.T @ a_dem_e
     vp = rot.T @ vel
     dist = distribute_forces(w, m, jz, h, a_dem[0], a_dem[1], rdd, peak_friction=par[P["mu_peak"]], g=par[P["g"]])
+    a_ff = rot.T @ ref[[0, 1]]  # feed-forward demand in P: the steering direction at standstill
+    dist_ff = distribute_forces(w, m, jz, h, a_ff[0], a_ff[1], ref[8], peak_friction=par[P["mu_peak"]], g=par[P["g"]])
     fz_all = quasi_static_wheel_loads(w, m, h, st[S["apx"]], st[S["apy"]], g=par[P["g"]])
     cv_all = wheel_velocities(w, vp[0], vp[1], r)
     q = par[P["steer_reference_weight"]]
@@ -469,12 +475,13 @@ def reference_step(par, tp, st, ref, dt):
         cv = kv_all[i]
         spd = float(np.hypot(*cv))
         wv = min(spd / par[P["v_blend"]], 1.0)
-        fmag = float(np.hypot(*fd))
         d = (wv * cv / spd if spd > 0 else np.zeros(2))
         if float(cv @ fd) < 0.0:
             d = -d
-        if fmag > 0:
-            d = d + (1 - wv) * min(fmag / par[P["f_blend"]], 1.0) * fd / fmag
+        ff = dist_ff.forces_n[i]
+        ffmag = float(np.hypot(*ff))
+        if ffmag > 0:
+            d = d + (1 - wv) * min(ffmag / par[P["f_blend"]], 1.0) * ff / ffmag
         dref, dsign = kinematic_steering(d, delta[i])
         dref, dsign = float(dref), float(dsign)
         if par[P["slip_ff_iterations"]] > 0 and wv > 0 and st[bi + Wi["kya"]] < 0:

@@ -172,6 +172,8 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
     rdd = ref[8] + par[38] * (ref[7] - r) + par[39] * (ref[6] - psi)
     apx = c * adx + s * ady  # demand in P
     apy = -s * adx + c * ady
+    afx = c * ref[0] + s * ref[1]  # feed-forward demand in P (steering direction at standstill)
+    afy = -s * ref[0] + c * ref[1]
     vpx = c * vex + s * vey  # platform velocity in P
     vpy = -s * vex + c * vey
     # velocity that the kinematic steering aligns the wheels with: measured, or (weight q) the
@@ -218,10 +220,14 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
                 sg = -sg
             dx = sg * kx
             dy = sg * ky
-        if fmag > 0.0:
-            wf = (1.0 - wv) * min(fmag / par[41], 1.0) / fmag
-            dx += wf * fdx
-            dy += wf * fdy
+        # at standstill the wheel turns towards its share of the feed-forward demand; the
+        # feedback part follows creeping errors and made the steering hunt
+        sfx, sfy, _ = distributed_force(par, afx, afy, ref[8], i)
+        smag = math.hypot(sfx, sfy)
+        if smag > 0.0:
+            wf = (1.0 - wv) * min(smag / par[41], 1.0) / smag
+            dx += wf * sfx
+            dy += wf * sfy
         dref, dsign = nearest_heading(dx, dy, delta)
         # ---- enhanced controller: slip-angle feed-forward from the linearised tyre
         nit = int(par[48])

@@ -142,8 +142,9 @@ def _horizontal_section(design: Design, seed: int) -> tuple[Section, dict[str, A
             "translational high-pass, washout below the 0.17 m/s^2 threshold) -> motion control (load-"
             "proportional force distribution, kinematic steering with slip-angle feed-forward) -> planar "
             "platform with three wheel units and transient Magic Formula tyres, at 1 kHz. The hexapod is "
-            "taken as ideal here (it realises the MCA's tilt exactly). Known limitation: passages through "
-            "standstill, where the wheels re-orient, dominate the tracking error (docs/platform-dynamics.md).",
+            "taken as ideal here (it realises the MCA's tilt exactly). Passages through standstill, where the "
+            "wheels must re-orient before they can push, dominate the tracking error "
+            "(docs/platform-dynamics.md).",
         ],
         tables=[Table("Urban drive", ["quantity", "value"], rows)],
         figures=[
