@@ -26,12 +26,13 @@ workspace lets the platform produce sustained accelerations as real acceleration
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from wmds._errors import ParameterError
+from wmds._signals import Signals
 from wmds.cueing._kernels import ideal_mca_kernel
 from wmds.design import G, DrivingArea, PerceptionThresholds
 
@@ -120,7 +121,7 @@ class IdealMcaParams:
 
 
 @dataclass(frozen=True, eq=False)
-class McaResult:
+class McaResult(Signals):
     """Output of an MCA run: named channels over time and the bookkeeping summary.
 
     Attributes
@@ -135,21 +136,7 @@ class McaResult:
         JSON-ready bookkeeping, keys with units.
     """
 
-    t_s: NDArray[np.float64]
-    channels: dict[str, NDArray[np.float64]] = field(repr=False)
     summary: dict
-
-    def __getitem__(self, name: str) -> NDArray[np.float64]:
-        try:
-            return self.channels[name]
-        except KeyError:
-            raise KeyError(f"no channel {name!r}; channels: {', '.join(self.channels)}") from None
-
-    def to_frame(self):
-        """The channels as a pandas DataFrame with a ``t_s`` column."""
-        import pandas as pd
-
-        return pd.DataFrame({"t_s": self.t_s, **self.channels})
 
 
 def head_specific_force(a_cmd_x, a_cmd_y, a_wo_x, a_wo_y, psi, tilt_x, tilt_y, g: float = G):

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from wmds._errors import ParameterError
+from wmds._signals import Signals
 from wmds.design import G, Design
 from wmds.platform import _kernels as K
 from wmds.platform._control import (
@@ -298,7 +299,7 @@ def build_reference(t_s: ArrayLike, reference: Mapping[str, ArrayLike], *, x0: f
 
 
 @dataclass(frozen=True, eq=False)
-class PlatformResult:
+class PlatformResult(Signals):
     """Output of :func:`simulate_platform`: named channels over time and a summary.
 
     Attributes
@@ -322,22 +323,8 @@ class PlatformResult:
         ``max_position_error_m``.
     """
 
-    t_s: NDArray[np.float64]
-    channels: dict[str, NDArray[np.float64]] = field(repr=False)
     summary: dict
     state: NDArray[np.float64] = field(repr=False)
-
-    def __getitem__(self, name: str) -> NDArray[np.float64]:
-        try:
-            return self.channels[name]
-        except KeyError:
-            raise KeyError(f"no channel {name!r}; channels: {', '.join(self.channels)}") from None
-
-    def to_frame(self):
-        """The channels as a pandas DataFrame with a ``t_s`` column."""
-        import pandas as pd
-
-        return pd.DataFrame({"t_s": self.t_s, **self.channels})
 
 
 def simulate_platform(
