@@ -1,0 +1,78 @@
+"""Benchmark of the nonlinear tyre-sprung vertical kernel; prints one JSON line.
+
+`steps_per_s` of `wmds.vertical._kernels.vertical_run` (RK4, 1 kHz, morpheus-vd2019, random
+floor of 1 mm r.m.s. under the three wheels, single core) and `speedup_vs_scipy` against
+`scipy.integrate.solve_ivp` (RK45, rtol 1e-6) on the same model and input in the same process.
+Targets: >= 2e6 steps/s and >= 100x.
+
+    python benchmarks/vertical.py [--seconds 600] [--scipy-seconds 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+from scipy import integrate, signal
+
+from wmds.design import load_design
+from wmds.vertical import VerticalParams
+from wmds.vertical._kernels import tyre_force, vertical_run
+
+DT = 1e-3
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--seconds", type=float, default=600.0, help="simulated time for the kernel")
+    ap.add_argument("--scipy-seconds", type=float, default=5.0, help="simulated time for solve_ivp")
+    args = ap.parse_args()
+    p = VerticalParams.from_design(load_design("morpheus-vd2019"))
+    arr = p.as_array()
+    n = int(args.seconds / DT)
+    rng = np.random.default_rng(0)
+    b, a = signal.butter(2, 30.0, fs=1 / DT)
+    h = signal.lfilter(b, a, rng.normal(size=(n, 3)), axis=0)
+    h *= 1e-3 / h.std()
+    hd = np.gradient(h, DT, axis=0)
+    out = np.empty((n, 12))
+    vertical_run(arr, h[:10], hd[:10], DT, np.zeros(6), out[:10])  # compile
+    t0 = time.perf_counter()
+    vertical_run(arr, h, hd, DT, np.zeros(6), out)
+    kernel_s = time.perf_counter() - t0
+    steps_per_s = n / kernel_s
+
+    m = int(args.scipy_seconds / DT)
+    w = np.asarray(p.wheel_positions_m)
+
+    def rhs(tt, x):
+        k = min(int(tt / DT), m - 2)
+        s = tt / DT - k
+        hh = (1 - s) * h[k] + s * h[k + 1]
+        hhd = (1 - s) * hd[k] + s * hd[k + 1]
+        zi = x[0] - w[:, 0] * x[1] + w[:, 1] * x[2]
+        zid = x[3] - w[:, 0] * x[4] + w[:, 1] * x[5]
+        df = np.array([tyre_force(arr, hh[i] - zi[i], hhd[i] - zid[i]) for i in range(3)]) - p.static_load_n
+        return [x[3], x[4], x[5], df.sum() / p.mass_kg, -(w[:, 0] * df).sum() / p.inertia_pitch_kgm2,
+                (w[:, 1] * df).sum() / p.inertia_roll_kgm2]
+
+    t_eval = np.arange(m) * DT
+    t0 = time.perf_counter()
+    integrate.solve_ivp(rhs, (0, t_eval[-1]), np.zeros(6), t_eval=t_eval, rtol=1e-6, atol=1e-12, max_step=DT)
+    scipy_s = time.perf_counter() - t0
+    scipy_steps_per_s = m / scipy_s
+    print(json.dumps({
+        "benchmark": "vertical",
+        "steps_per_s": steps_per_s,
+        "simulated_s": args.seconds,
+        "kernel_wall_s": kernel_s,
+        "scipy_steps_per_s": scipy_steps_per_s,
+        "speedup_vs_scipy": steps_per_s / scipy_steps_per_s,
+        "targets": {"steps_per_s": 2e6, "speedup_vs_scipy": 100},
+    }))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,26 @@
+"""Vertical dynamics of the tyre-sprung platform (05-vertical.md): the three-DoF body on three
+nonlinear solid tyres with rolling reduction, damping and loss of contact; its linearisation
+(matrices, state space, modes); time-domain simulation; accelerations at the driver's head."""
+
+from wmds.vertical._model import (
+    Mode,
+    VerticalParams,
+    head_acceleration,
+    linear_matrices,
+    modes,
+    state_space,
+)
+from wmds.vertical._simulate import CHANNELS, VerticalModel, VerticalResult, simulate_vertical
+
+__all__ = [
+    "CHANNELS",
+    "Mode",
+    "VerticalModel",
+    "VerticalParams",
+    "VerticalResult",
+    "head_acceleration",
+    "linear_matrices",
+    "modes",
+    "simulate_vertical",
+    "state_space",
+]
