@@ -173,3 +173,16 @@ def test_bad_inputs():
         simulate_vertical(P, t, np.zeros((t.size - 1, 3)))
     with pytest.raises(ParameterError, match="NaN"):
         simulate_vertical(P, t, np.full((t.size, 3), np.nan))
+
+
+def test_vertical_modes_command(capsys):
+    import json
+
+    from wmds.cli import main
+
+    assert main(["vertical", "modes", "--design", "morpheus-vd2019", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    heave = next(m for m in res["modes"] if m["name"] == "heave")
+    k = res["rolling_stiffness_per_wheel_unit_npm"]
+    assert heave["frequency_hz"] == pytest.approx(math.sqrt(3 * k / P.mass_kg) / (2 * math.pi), rel=1e-9)
+    assert main(["vertical", "modes", "--design", "nope"]) == 1

@@ -37,6 +37,8 @@ app.add_typer(design_app, name="design")
 app.add_typer(scenario_app, name="scenario")
 app.add_typer(surface_app, name="surface")
 app.add_typer(vibration_app, name="vibration")
+vertical_app = typer.Typer(help="Vertical dynamics of the tyre-sprung platform.", no_args_is_help=True)
+app.add_typer(vertical_app, name="vertical")
 
 out = Console(soft_wrap=True)
 err = Console(stderr=True)
@@ -487,6 +489,39 @@ def vibration_evaluate(
         f"  total vibration value (1 s running) max {result['total_vibration_value_max_mps2']:.4g} m/s^2, "
         f"{100 * result['share_above_threshold']:.1f} % of the time above {result['threshold_mps2']:g} m/s^2"
     )
+
+
+# --------------------------------------------------------------------------------------------
+# wmds vertical
+# --------------------------------------------------------------------------------------------
+
+
+@vertical_app.command("modes")
+def vertical_modes(
+    design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus-vd2019",
+    as_json: JsonOpt = False,
+) -> None:
+    """Natural frequencies and damping ratios of heave, pitch and roll (linearised, rolling)."""
+    from wmds.design import load_design
+    from wmds.vertical import VerticalParams, modes
+
+    d = load_design(design)
+    p = VerticalParams.from_design(d)
+    result = {
+        "design": d.name,
+        "rolling_stiffness_per_wheel_unit_npm": p.rolling_stiffness_npm,
+        "static_deflection_m": p.static_deflection_m,
+        "damping_per_wheel_unit_nspm": p.damping_nspm,
+        "modes": [{"name": m.name, "frequency_hz": float(m.frequency_hz), "damping_ratio": float(m.damping_ratio)}
+                  for m in modes(p)],
+    }
+    if as_json:
+        _print_json(result)
+        return
+    out.print(f"{d.name}: rolling stiffness {p.rolling_stiffness_npm / 1e3:.0f} N/mm per wheel unit, "
+              f"static deflection {p.static_deflection_m * 1e3:.2f} mm")
+    for m in result["modes"]:
+        out.print(f"  {m['name']:6s} {m['frequency_hz']:6.2f} Hz  damping ratio {m['damping_ratio']:.3f}")
 
 
 # --------------------------------------------------------------------------------------------
