@@ -2,6 +2,13 @@
 nonlinear solid tyres with rolling reduction, damping and loss of contact; its linearisation
 (matrices, state space, modes); time-domain simulation; accelerations at the driver's head."""
 
+from wmds.vertical._identify import (
+    HilbertDamping,
+    StaticFit,
+    fit_static_characteristic,
+    hilbert_damping,
+    natural_frequency_psd,
+)
 from wmds.vertical._model import (
     Mode,
     VerticalParams,
@@ -14,6 +21,11 @@ from wmds.vertical._simulate import CHANNELS, VerticalModel, VerticalResult, sim
 
 __all__ = [
     "CHANNELS",
+    "HilbertDamping",
+    "StaticFit",
+    "fit_static_characteristic",
+    "hilbert_damping",
+    "natural_frequency_psd",
     "Mode",
     "VerticalModel",
     "VerticalParams",
