@@ -9,6 +9,7 @@ import pytest
 
 from wmds.design import G, load_design
 from wmds.platform import (
+    blend_steering_line,
     distribute_forces,
     kinematic_steering,
     quasi_static_wheel_loads,
@@ -110,3 +111,56 @@ def test_steering_step_time():
     assert steering_step_time(np.pi / 2, 1e6, 4 * (np.pi / 2) / 0.1**2) == pytest.approx(0.1)
     # rate-limited: theta / w + w / a
     assert steering_step_time(np.pi / 2, 10.0, 1000.0) == pytest.approx(np.pi / 2 / 10.0 + 10.0 / 1000.0)
+
+
+def _line_deg(d):
+    """Angle of a line (direction modulo 180 deg) in [0, 180)."""
+    return math.degrees(math.atan2(d[1], d[0])) % 180.0
+
+
+def test_blend_steering_line_limits_symmetry_and_certainty():
+    """Rolling faster than v_blend: the velocity's line, certain. At rest: the force's line,
+    certainty |F|/f_full. A line has no sense: reversing the velocity or the force changes
+    nothing. Equal weights on lines at 0 and 60 deg give the bisector, 30 deg, by symmetry."""
+    d, c = blend_steering_line([-0.3, 0.4], [50.0, 0.0], 0.1, 100.0, 400.0)
+    assert _line_deg(d) == pytest.approx(_line_deg([-0.3, 0.4]), abs=1e-9) and c == 1.0
+    d, c = blend_steering_line([0.0, 0.0], [30.0, -40.0], 0.1, 100.0, 400.0)
+    assert _line_deg(d) == pytest.approx(_line_deg([30.0, -40.0]), abs=1e-9)
+    assert c == pytest.approx(50.0 / 400.0, rel=1e-12)
+    for v, f in (([0.04, 0.01], [20.0, 90.0]), ([-0.07, 0.03], [-60.0, 10.0])):
+        ref, c_ref = blend_steering_line(v, f, 0.1, 100.0, 400.0)
+        for sv, sf in ((-1, 1), (1, -1), (-1, -1)):
+            d, c = blend_steering_line(np.multiply(sv, v), np.multiply(sf, f), 0.1, 100.0, 400.0)
+            assert _line_deg(d) == pytest.approx(_line_deg(ref), abs=1e-9) and c == pytest.approx(float(c_ref))
+    # |v| = 0.05 m/s: w_v = 0.5; |F| = 200 N >= f_blend: w_f = 0.5
+    d, _ = blend_steering_line([0.05, 0.0], [100.0, 100.0 * math.sqrt(3.0)], 0.1, 100.0)
+    assert _line_deg(d) == pytest.approx(30.0, abs=1e-9)
+    assert blend_steering_line([0.0, 0.0], [0.0, 0.0], 0.1, 100.0)[0].tolist() == [0.0, 0.0]
+
+
+def test_blend_steering_line_turns_continuously_through_the_perpendicular():
+    """The artefact of the summed vectors (with the velocity's sense taken to agree with the
+    force): when the velocity passes 90 deg from the force, the sense flips and the blended
+    direction jumps by 2 atan(w_v / w_f) = 101 deg (79 deg as a line), so the wheels were
+    whipped round. Averaged as axial data (doubled angles) the line turns continuously: for w_v e^(2i
+    theta) + w_f the half angle changes at most at w_v / (w_v - w_f) times the velocity's
+    rotation (at the perpendicular), here 0.55 / 0.10 = 5.5, i.e. < 0.56 deg per 0.1 deg step.
+    The certainty there is |w_v - w_c| with w_c = (1 - w_v) min(|F|/f_full, 1)."""
+    f = np.array([200.0, 0.0])  # w_f = (1 - 0.55) * 1
+    steps = np.radians(np.arange(0.0, 180.0, 0.1))
+    lines = []
+    for th in steps:
+        d, _ = blend_steering_line(0.055 * np.array([math.cos(th), math.sin(th)]), f, 0.1, 100.0)
+        lines.append(math.degrees(math.atan2(d[1], d[0])))
+    jumps = (np.diff(lines) + 90.0) % 180.0 - 90.0  # line angle differences, modulo 180 deg
+    assert np.abs(jumps).max() < 0.56
+    # the old blend for comparison: the jump this test is about
+    old = []
+    for th in steps:
+        v = 0.055 * np.array([math.cos(th), math.sin(th)])
+        u = 0.55 * v / np.hypot(*v) * (1.0 if v @ f >= 0 else -1.0)
+        old.append(math.degrees(math.atan2(*(u + 0.45 * f / 200.0)[::-1])))
+    assert np.abs((np.diff(old) + 90.0) % 180.0 - 90.0).max() == pytest.approx(
+        180.0 - 2.0 * math.degrees(math.atan(0.55 / 0.45)), abs=0.2)
+    _, c = blend_steering_line([0.0, 0.055], f, 0.1, 100.0, 800.0)
+    assert c == pytest.approx(abs(0.55 - 0.45 * 200.0 / 800.0), rel=1e-9)

@@ -12,6 +12,7 @@ from wmds.design import G, load_design
 from wmds.platform import (
     PLATFORM_CHANNELS,
     PlatformParams,
+    blend_steering_line,
     distribute_forces,
     kinematic_steering,
     quasi_static_wheel_loads,
@@ -59,12 +60,13 @@ def test_index_maps_match_the_kernel_constants():
         "sigma_min": 45, "mu_peak": 46, "v_roll_smooth": 47, "slip_ff_iterations": 48,
         "slip_ff_alpha_max": 49, "head_x": 50, "head_y": 51, "bore_radius": 52, "bore_rate0": 53,
         "bore_v_fade": 54, "aligning_on": 55, "steer_reference_weight": 56, "wheels_per_unit": 57,
+        "resist_k0": 58, "resist_k1": 59, "drive_on": 60, "steer_full_rate_force": 61,
     }
-    assert {k: K.PAR[k] for k in expected} == expected and K.N_PAR == 58
+    assert {k: K.PAR[k] for k in expected} == expected and K.N_PAR == 62
     assert K.ST == {"x": 0, "y": 1, "psi": 2, "vx": 3, "vy": 4, "r": 5, "apx": 6, "apy": 7, "rdot": 8}
-    assert K.WHEEL0 == 10 and K.WSTRIDE == 12
+    assert K.WHEEL0 == 10 and K.WSTRIDE == 13
     assert [K.W[n] for n in ("delta", "delta_rate", "omega", "torque", "u", "v", "sigx", "sigy", "re",
-                             "kya", "mux", "my")] == list(range(12))
+                             "kya", "mux", "my", "delta_kin")] == list(range(13))
     assert list(K.REF) == ["a_ff_x", "a_ff_y", "v_x", "v_y", "x", "y", "psi", "r", "rdot"]
     assert len(set(PLATFORM_CHANNELS)) == len(PLATFORM_CHANNELS) == K.N_OUT
     assert PLATFORM_CHANNELS[K.NB] == "fz1_n" and PLATFORM_CHANNELS[K.NB + K.NW] == "fz2_n"
@@ -84,6 +86,13 @@ def test_numba_pieces_equal_numpy_motion_control():
         a, s = K.nearest_heading(d[0], d[1], cur)
         assert a == pytest.approx(float(a_ref), abs=1e-12) and s == float(s_ref)
     assert K.nearest_heading(0.0, 0.0, 1.3) == (1.3, 1.0)
+    f_full = M * 1.0 / 3
+    for v, f in zip(rng.normal(0, 0.06, (50, 2)), rng.normal(0, 150, (50, 2))):
+        d_ref, c_ref = blend_steering_line(v, f, 0.1, 100.0, f_full)
+        cv = math.hypot(*v)
+        dx, dy, c = K.steering_direction(v[0], v[1], cv, min(cv / 0.1, 1.0), f[0], f[1], math.hypot(*f), 100.0, f_full)
+        # the same line (the kernel's vector is not normalised)
+        assert abs(dx * d_ref[1] - dy * d_ref[0]) < 1e-12 * math.hypot(dx, dy) and c == pytest.approx(float(c_ref))
 
 
 @pytest.mark.parametrize("v", [(3.0, -1.0, 0.3), (-2.0, 0.5, -0.4), (0.0, 0.0, 0.0), (0.02, 0.0, 0.5)])
@@ -293,6 +302,53 @@ def test_yawing_on_the_spot_through_standstill_is_bounded():
     assert max(res[f"mu_use{i}"].max() for i in (1, 2, 3)) < 1.0
 
 
+def test_creeping_rotating_small_demand_does_not_whip_the_wheels():
+    """Issue-5 follow-up (the standstill steering artefact of the urban parcours): creeping at
+    0.05 m/s along x while a 0.1 m/s^2 demand (the size of washout residue, below the 0.17 m/s^2
+    perception threshold) rotates at 0.5 rad/s, starting along +y. The reference velocity is
+    v = (0.05 + 0.2 (cos wt - 1), 0.2 sin wt) m/s, a circle that comes no nearer to zero than
+    0.05 m/s, so the velocity's line turns at most at |a|/|v| = 2 rad/s and the force's line at
+    0.5 rad/s: no wheel needs to turn faster than 2 rad/s (bound 4 rad/s: twice that, for the
+    steering loop catching up with the blend of the two lines). Before the fix the velocity's
+    sense flipped against the force and the wheels turned at 20 rad/s, with |a| up to 0.9 m/s^2
+    (error r.m.s. 0.08 m/s^2) and 33 kW of steering power. Bounds: acceleration error r.m.s. below 30 % of the demand,
+    99 % of |a| below twice the demand (the lightly damped lateral tread mode rings while the
+    wheels turn), steering power below 5 kW (turning at <= 4 rad/s against the bore torque,
+    <= 93 N m, and accelerating J_s = 1.5 kg m^2 to 4 rad/s in 20 ms: < 1.6 kW per unit)."""
+    n = 10000
+    t = np.arange(1, n + 1) * 1e-3
+    amp, w = 0.1, 0.5
+    ax, ay = -amp * np.sin(w * t), amp * np.cos(w * t)
+    res = simulate_platform(D, t, {"a_cmd_x_mps2": ax, "a_cmd_y_mps2": ay}, initial={"v_x_mps": 0.05})
+    rate = max(np.abs(res[f"delta_rate{i}_radps"]).max() for i in (1, 2, 3))
+    assert rate < 4.0
+    a = np.hypot(res["a_x_mps2"], res["a_y_mps2"])
+    err = np.hypot(res["a_x_mps2"] - ax, res["a_y_mps2"] - ay)
+    assert np.sqrt(np.mean(err**2)) < 0.3 * amp
+    assert np.quantile(a, 0.99) < 2.0 * amp
+    p_steer = sum(np.maximum(res[f"steer_torque{i}_nm"] * res[f"delta_rate{i}_radps"], 0.0) for i in (1, 2, 3))
+    assert p_steer.max() < 5000.0
+    assert np.hypot(res["v_x_mps"], res["v_y_mps"]).min() > 0.03  # it did creep past, not stop
+
+
+@pytest.mark.parametrize("misalignment_deg", [60.0, 90.0])
+def test_real_steps_at_standstill_re_orient_as_fast_as_without_the_rate_limit(misalignment_deg):
+    """The latency campaign's worst case: a lateral step at standstill with misaligned wheels.
+    From 1 m/s^2 on the steering-target limit must not slow the re-orientation: the 50 % time of
+    the head's specific force equals that of the model with the limit off (0) within one step,
+    and the wheels turn as fast (1 %)."""
+    n = 500
+    t = np.arange(1, n + 1) * 1e-3
+    ref = {"a_cmd_x_mps2": np.zeros(n), "a_cmd_y_mps2": np.where(t > 0.05, 1.0, 0.0)}
+    out = []
+    for params in (PlatformParams(), PlatformParams(steer_full_rate_accel_mps2=0.0)):
+        r = simulate_platform(D, t, ref, params=params, initial_steering_rad=math.radians(90.0 - misalignment_deg))
+        t50 = t[np.nonzero((t > 0.05) & (r["f_head_y_mps2"] >= 0.5))[0][0]]
+        out.append((t50, max(np.abs(r[f"delta_rate{i}_radps"]).max() for i in (1, 2, 3))))
+    assert abs(out[0][0] - out[1][0]) <= 1e-3 + 1e-12
+    assert out[0][1] == pytest.approx(out[1][1], rel=0.01)
+
+
 # --------------------------------------------------------------------------- numerics
 def test_step_halving():
     """1 ms vs 0.5 ms on a manoeuvre with acceleration from rest, yaw, a lateral step and
@@ -446,8 +502,8 @@ def test_drive_torque_lag_and_power_envelope():
     """Torque lag: after a step in the commanded wheel torque the actual torque reaches
     1 - 1/e of it after tau = 5 ms (first-order lag; the command itself moves by < 1 % in that
     time). Power envelope: with the peak power cut to 5 kW at 5 m/s, |T omega| <= P on every
-    command and the platform accelerates at only (3 P/v - 3 M_y/R_e)/(m + 3 J_w/R_e^2)
-    = 1.8 m/s^2 (drive power less rolling resistance, into body and wheel inertia) instead of
+    command and the platform accelerates at only (3 P/v - m (k0 + k1 v))/(m + 3 J_w/R_e^2)
+    = 1.8 m/s^2 (drive power less driving resistance, into body and wheel inertia) instead of
     the demanded 3; 3 % for the longitudinal slip (the wheel turns 1-2 % faster than it rolls,
     so T omega exceeds F v by that much)."""
     tau = D.wheel_unit.drive.torque_lag_s
@@ -466,8 +522,31 @@ def test_drive_torque_lag_and_power_envelope():
     late = (res.t_s > 0.1) & (res.t_s < 0.2)
     speed = np.hypot(res["v_x_mps"], res["v_y_mps"])[late]
     re = float(np.mean(TYRE.forces(fz=M * G / 3, kappa=0.0, alpha=0.0, gamma=0.0, vx=v).Re))
-    my = TYRE["QSY1"] * TYRE["UNLOADED_RADIUS"] * M * G / 3  # rolling-resistance moment
+    pt = D.powertrain
+    f_r = M * (pt.resistance_k0_mps2 + pt.resistance_k1_per_s * speed)  # driving resistance
     jw = 0.0421 * D.wheel_unit.drive.gear_ratio ** 2 + 0.15  # PlatformParams' default J_w
-    expected = (3 * p / speed - 3 * my / re) / (M + 3 * jw / re**2)
+    expected = (3 * p / speed - f_r) / (M + 3 * jw / re**2)
     np.testing.assert_allclose(res["a_x_mps2"][late], expected, rtol=0.03)
     assert res["a_x_mps2"][late].max() < 0.7 * 3.0
+
+
+def test_coasting_and_resistance_in_kernel_equal_reference():
+    """The driving-resistance torque (powertrain k0, k1) and the coast flag (drives off) are the
+    same in the numba step and the plain-Python reference, also for a wheel spinning backwards."""
+    design = D.model_copy(update={"powertrain": D.powertrain.model_copy(
+        update={"resistance_k0_mps2": 0.3, "resistance_k1_per_s": 0.05})})
+    for params in (PlatformParams(), PlatformParams(coast=True)):
+        par = pack_parameters(design, TYRE, params, 1e-3)
+        st = initial_state(par, TP, v_x_mps=2.0, v_y_mps=0.3, yaw_rate_radps=0.1, steering_rad=[0.0, 3.0, 0.2])
+        ref = np.array([0.5, 0.2, 2.1, 0.3, 0.0, 0.0, 0.0, 0.1, 0.0])
+        for _ in range(30):
+            s1 = st.copy()
+            o1 = np.empty(K.N_OUT)
+            K.platform_step(par, TP, s1, ref, 1e-3, o1)
+            s2, o2 = reference_step(par, TP, st, ref, 1e-3)
+            np.testing.assert_allclose(s1, s2, rtol=1e-9, atol=1e-9)
+            np.testing.assert_allclose(o1, o2, rtol=1e-9, atol=1e-9)
+            st = s1
+        if params.coast:
+            assert all(o1[K.NB + K.NW * i + 12] == 0.0 for i in range(3))  # torque_cmd
+        assert o1[K.NB + K.NW + 15] > 0.0  # wheel 2 rolls backwards: resistance torque positive

@@ -303,6 +303,73 @@ class Hexapod(_Frozen):
     current_loop_hz: float = Field(1100.0, gt=0.0, le=1.0e5)
 
 
+class Powertrain(_Frozen):
+    """Energy-relevant parameters of the high-voltage powertrain (docs/powertrain.md).
+
+    Defaults are the MORPHEUS values ([chosen] where the sources are silent), so a design file
+    without a ``[powertrain]`` section stays valid.
+
+    Attributes
+    ----------
+    resistance_k0_mps2 : float, m/s^2
+        Constant term of the driving resistance F_R = m (k0 + k1 v) [chosen 0.15: the solid
+        tyre's rolling-resistance coefficient 0.015 (tyre file QSY1) times g].
+    resistance_k1_per_s : float, 1/s
+        Speed term [chosen 0.01: bearing, gearbox and hysteresis losses growing with speed].
+    motor_copper_loss_w_per_nm2 : float, W/(N m)^2
+        Loss model of motor + controller (motor side): P_loss = c_cu T^2 + c_fe w + c_fr w^2 + c_0
+        [chosen 0.069: 4 kW copper loss at the EMRAX's 240 N m peak].
+    motor_iron_loss_w_s : float, W s (per rad/s of motor speed)
+        [chosen 1.0: 0.4 kW at 4000 rpm].
+    motor_friction_loss_w_s2 : float, W s^2
+        [chosen 0.0017: 0.3 kW at 4000 rpm].
+    controller_loss_w : float, W
+        Constant loss of a motor controller in operation [chosen 50].
+    efficiency_map : str
+        ``"loss-model"`` (map sampled from the loss model above, the virtual prototype's "true"
+        map) or the path of a map CSV (``speed_radps``, ``torque_nm``, ``efficiency`` columns,
+        motor side; as written by ``wmds powertrain identify --experiment acceleration``).
+    steering_hold_p2_w_per_nm2, steering_hold_p1_w_per_nm, steering_hold_p0_w : float or None
+        Electric holding power of one steering drive P_hold = p2 T^2 + p1 |T| + p0, T at the
+        steering axis [chosen None: derived from the loss model, p2 = c_cu / i_s^2, p1 = 0,
+        p0 = c_0; identify them with the holding-torque test].
+    auxiliary_power_w : float, W
+        Constant low-voltage consumers (safety system, electronics, measurement) [chosen 500].
+    hexapod_standby_w : float, W
+        Hexapod drives enabled, not moving [chosen 300].
+    hexapod_efficiency : float, -
+        Electric-to-mechanical efficiency of the hexapod actuators; no recuperation [chosen 0.6].
+    hexapod_lever_m : float, m
+        Height of the moved mass's centre of gravity above the centre of tilt [chosen 0.5].
+    accumulator_model : {"circuit", "ideal"}
+        Equivalent circuit (open-circuit voltage over state of charge, internal resistance,
+        limits) or ideal (constant nominal voltage, no losses, no limits; the thesis).
+    internal_resistance_ohm : float, ohm
+        Pack internal resistance [chosen 0.3: about 2 mOhm per Li-polymer cell x 144].
+    limit_efficiency : float, -
+        Drive efficiency used to turn the accumulator's power limit into the platform's
+        per-wheel mechanical power cap [chosen 0.9].
+    """
+
+    resistance_k0_mps2: float = Field(0.15, ge=0.0, le=10.0)
+    resistance_k1_per_s: float = Field(0.01, ge=0.0, le=10.0)
+    motor_copper_loss_w_per_nm2: float = Field(0.069, ge=0.0, le=1.0e3)
+    motor_iron_loss_w_s: float = Field(1.0, ge=0.0, le=1.0e4)
+    motor_friction_loss_w_s2: float = Field(0.0017, ge=0.0, le=1.0e2)
+    controller_loss_w: float = Field(50.0, ge=0.0, le=1.0e5)
+    efficiency_map: str = "loss-model"
+    steering_hold_p2_w_per_nm2: float | None = Field(None, ge=0.0, le=1.0e3)
+    steering_hold_p1_w_per_nm: float | None = Field(None, ge=-1.0e3, le=1.0e3)
+    steering_hold_p0_w: float | None = Field(None, ge=0.0, le=1.0e5)
+    auxiliary_power_w: float = Field(500.0, ge=0.0, le=1.0e6)
+    hexapod_standby_w: float = Field(300.0, ge=0.0, le=1.0e6)
+    hexapod_efficiency: float = Field(0.6, gt=0.0, le=1.0)
+    hexapod_lever_m: float = Field(0.5, ge=0.0, le=10.0)
+    accumulator_model: Literal["circuit", "ideal"] = "circuit"
+    internal_resistance_ohm: float = Field(0.3, ge=0.0, le=100.0)
+    limit_efficiency: float = Field(0.9, gt=0.0, le=1.0)
+
+
 class Cockpit(_Frozen):
     """Driver position.
 
@@ -396,6 +463,7 @@ class Design(_Frozen):
     perception: PerceptionThresholds = PerceptionThresholds()
     driving_area: DrivingArea
     operation: Operation
+    powertrain: Powertrain = Powertrain()
 
     @model_validator(mode="after")
     def _consistent(self) -> Design:

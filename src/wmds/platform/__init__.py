@@ -3,6 +3,7 @@ kinematic steering) and the planar platform dynamics in closed loop (04-platform
 
 from wmds.platform._control import (
     ForceDistribution,
+    blend_steering_line,
     distribute_forces,
     kinematic_steering,
     quasi_static_wheel_loads,
@@ -18,6 +19,7 @@ __all__ = [
     "ForceDistribution",
     "PlatformParams",
     "PlatformResult",
+    "blend_steering_line",
     "distribute_forces",
     "kinematic_steering",
     "quasi_static_wheel_loads",

@@ -174,6 +174,66 @@ def kinematic_steering(
     return np.where(zero, cur, cur + delta), np.where(zero, 1.0, sign)
 
 
+def blend_steering_line(
+    velocity_xy: ArrayLike,
+    force_xy: ArrayLike,
+    v_blend_mps: float,
+    f_blend_n: float,
+    f_full_n: float = 0.0,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Line a wheel is steered along near standstill, and how certain it is.
+
+    A wheel rolls along a line and pushes both ways along it, so only lines (angles modulo pi)
+    matter. The line of the contact-point velocity (weight w_v = min(|v|/v_blend, 1)) and the
+    line of the wheel's wanted force (weight (1 - w_v) min(|F|/f_blend, 1)) are averaged as
+    axial data: unit vectors at twice their angles are summed with these weights and the
+    result's angle is halved. Unlike a sum of the vectors themselves, this does not depend on
+    the sense of the velocity or the force and turns continuously when the velocity passes 90
+    deg from the force.
+
+    Parameters
+    ----------
+    velocity_xy, force_xy : array (..., 2)
+        Contact-point velocity (m/s) and wanted force (N) in P.
+    v_blend_mps, f_blend_n : float
+        Blend scales (``PlatformParams.v_blend_mps``, ``f_blend_n``).
+    f_full_n : float, N
+        Force at which the direction is taken as certain (``steer_full_rate_accel_mps2`` times
+        the static mass share); 0: always certain.
+
+    Returns
+    -------
+    direction : ndarray (..., 2)
+        Unit vector along the line (zero where both weights vanish: keep the heading).
+    certainty : ndarray (...)
+        Length of the same average with the force weighted by (1 - w_v) min(|F|/f_full, 1),
+        capped at 1: 1 when rolling faster than v_blend or pushing with f_full, small when the
+        demand is small or the two lines are perpendicular with about equal weights.
+    """
+    v = np.asarray(velocity_xy, dtype=float)
+    f = np.asarray(force_xy, dtype=float)
+    speed = np.hypot(v[..., 0], v[..., 1])
+    fmag = np.hypot(f[..., 0], f[..., 1])
+    wv = np.minimum(speed / v_blend_mps, 1.0)
+    wv = np.where(speed > 0, wv, 0.0)
+    two_v = 2.0 * np.arctan2(v[..., 1], v[..., 0])
+    two_f = 2.0 * np.arctan2(f[..., 1], f[..., 0])
+    has_f = fmag > 0
+    wf = np.where(has_f, (1.0 - wv) * np.minimum(fmag / f_blend_n, 1.0), 0.0)
+    sx = wv * np.cos(two_v) + wf * np.cos(two_f)
+    sy = wv * np.sin(two_v) + wf * np.sin(two_f)
+    half = 0.5 * np.arctan2(sy, sx)
+    none = np.hypot(sx, sy) == 0.0
+    direction = np.where(none[..., None], 0.0, np.stack([np.cos(half), np.sin(half)], axis=-1))
+    if f_full_n > 0:
+        wc = np.where(has_f, (1.0 - wv) * np.minimum(fmag / f_full_n, 1.0), 0.0)
+        cert = np.hypot(wv * np.cos(two_v) + wc * np.cos(two_f), wv * np.sin(two_v) + wc * np.sin(two_f))
+        cert = np.where(cert > 1.0 - 1e-9, 1.0, cert)  # round-off of unit vectors
+    else:
+        cert = np.ones_like(speed)
+    return direction, cert
+
+
 def wheel_frame_forces(forces_xy: ArrayLike, steering_angle_rad: ArrayLike) -> NDArray[np.float64]:
     """Rotate wheel forces from P into each wheel frame W_i (x along the wheel heading), N."""
     f = np.asarray(forces_xy, dtype=float)

@@ -24,6 +24,7 @@ from wmds._signals import Signals
 from wmds.design import G, Design
 from wmds.platform import _kernels as K
 from wmds.platform._control import (
+    blend_steering_line,
     distribute_forces,
     kinematic_steering,
     quasi_static_wheel_loads,
@@ -62,12 +63,24 @@ class PlatformParams:
     v_blend_mps : float, m/s
         Below this contact-point speed the wheel is steered towards its share of the
         feed-forward demand (MCA command and washout, without the feedback terms) instead of its
-        velocity (linear blend) [chosen 0.1].
+        velocity (linear blend of the two lines as axial data, ``blend_steering_line``)
+        [chosen 0.1].
     f_blend_n : float, N
         Feed-forward wheel forces below this magnitude steer with a proportionally smaller
         weight [chosen 100: the 20-min parcours at s = 0.7 gives a perceived-tracking r.m.s. of
         0.14, 0.13, 0.12 m/s^2 for 10, 50, 100 N; steering towards the total demand, feedback
         included, made the wheels hunt while creeping (0.5 m/s^2)].
+    steer_full_rate_accel_mps2 : float, m/s^2
+        Below v_blend the kinematic steering target moves at most at c times the steering rate
+        limit, with the certainty c of ``blend_steering_line`` computed with f_full = m a / 3
+        for this a (c = 1 when rolling faster than v_blend or when the wheel's feed-forward
+        force reaches f_full: then the target may jump as before). A small demand (washout
+        creeping at 0.1 m/s^2: c = 0.1) is followed slowly, and where the velocity line and the
+        force line are perpendicular with equal weights (the blend's direction is ill-defined
+        there and would swing by 90 deg within a few ms) the target hardly moves. 0 switches
+        the limit off [chosen 1.0: the smallest step of the latency campaign, so real steps
+        re-orient the wheels as fast as before; the urban hour's perceived tracking does not
+        get worse (docs/platform-dynamics.md, "Standstill and creeping")].
     carcass_damping_time_s : float, s
         Kelvin-Voigt damping of the contact-patch deflections: the slips fed to the Magic
         Formula are (u + tau du/dt)/sigma_x and -(v + tau dv/dt)/sigma_y [chosen 2 ms, damping
@@ -75,7 +88,10 @@ class PlatformParams:
     kappa_max, alpha_max_rad, sigma_min_m : float
         Transient-slip bounds as in ``RelaxedSlip`` [chosen 1.0, pi/3, 1e-4 m].
     v_roll_smooth_mps : float, m/s
-        Rolling resistance My fades in linearly below this speed [chosen 0.1].
+        The driving-resistance torque (design ``powertrain.resistance_k0_mps2``/``k1``: F_R =
+        m (k0 + k1 v), each wheel its load share at its rolling speed omega R_e) takes the sign
+        of the wheel speed, smoothed linearly below this rolling speed [chosen 0.1]. It replaces
+        the Magic Formula's rolling-resistance moment My, which the identified F_R contains.
     slip_ff_iterations : int
         Enhanced controller: iterations of the slip-angle feed-forward with the linearised tyre
         (0 = basic controller) [chosen 3].
@@ -90,6 +106,8 @@ class PlatformParams:
         The bore torque fades linearly to zero at this rolling speed [chosen 0.5].
     aligning_moment : bool
         Whether the tyre aligning moment acts on the steering axis [chosen True].
+    coast : bool
+        Drive torques forced to zero (coasting tests) [chosen False].
     steer_reference_weight : float
         The kinematic steering aligns each wheel with the contact-point velocity of
         (1 - q) v_measured + q v_reference (and the same blend of yaw rates) [chosen q = 1: the
@@ -107,6 +125,7 @@ class PlatformParams:
     steer_rate_max_radps: float | None = None
     v_blend_mps: float = 0.1
     f_blend_n: float = 100.0
+    steer_full_rate_accel_mps2: float = 1.0
     carcass_damping_time_s: float = 0.002
     kappa_max: float = 1.0
     alpha_max_rad: float = math.pi / 3
@@ -119,6 +138,7 @@ class PlatformParams:
     bore_v_fade_mps: float = 0.5
     aligning_moment: bool = True
     steer_reference_weight: float = 1.0
+    coast: bool = False
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():
@@ -172,7 +192,7 @@ def pack_parameters(design: Design, tyre: MagicFormula, params: PlatformParams, 
     par[P["wheel_inertia"]] = jw
     par[P["torque_lag"]] = dr.torque_lag_s
     par[P["wheel_torque_max"]] = min(dr.motor_peak_torque_nm * dr.gear_ratio, dr.gearbox_short_torque_nm)
-    par[P["power_max"]] = dr.motor_peak_power_w
+    par[P["power_max"]] = min(dr.motor_peak_power_w, accumulator_wheel_power_limit_w(design))
     # controller
     par[P["k_v"]] = params.k_v_1ps
     par[P["k_p"]] = params.k_p_1ps2
@@ -203,14 +223,27 @@ def pack_parameters(design: Design, tyre: MagicFormula, params: PlatformParams, 
     par[P["aligning_on"]] = 1.0 if params.aligning_moment else 0.0
     par[P["steer_reference_weight"]] = params.steer_reference_weight
     par[P["wheels_per_unit"]] = wu.tyre.wheels_per_unit
+    par[P["resist_k0"]] = design.powertrain.resistance_k0_mps2
+    par[P["resist_k1"]] = design.powertrain.resistance_k1_per_s
+    par[P["drive_on"]] = 0.0 if params.coast else 1.0
+    par[P["steer_full_rate_force"]] = pl.mass_kg * params.steer_full_rate_accel_mps2 / 3.0
     return par
+
+
+def accumulator_wheel_power_limit_w(design: Design) -> float:
+    """Mechanical power one drive may take from the accumulator, W:
+    eta (P_acc,max - P_aux) / 3 with the design's ``powertrain.limit_efficiency`` eta and
+    ``auxiliary_power_w`` (steering and hexapod are not reserved: they draw little power)."""
+    pt = design.powertrain
+    return max(pt.limit_efficiency * (design.accumulator.max_power_w - pt.auxiliary_power_w) / 3.0, 0.0)
 
 
 def initial_state(par: NDArray[np.float64], tp: NDArray[np.float64], *, x_m: float = 0.0, y_m: float = 0.0,
                   psi_rad: float = 0.0, v_x_mps: float = 0.0, v_y_mps: float = 0.0, yaw_rate_radps: float = 0.0,
                   steering_rad: ArrayLike = 0.0) -> NDArray[np.float64]:
     """State array (index map ``_kernels.ST``/``W``): given pose and velocity (E), wheels rolling
-    freely at the initial contact-point speeds, steering angles as given, no tyre deflection."""
+    freely at the initial contact-point speeds, steering angles (and
+    kinematic steering targets) as given, no tyre deflection."""
     from wmds.tyre._kernels import mf52_all
 
     st = np.zeros(K.N_ST)
@@ -227,6 +260,7 @@ def initial_state(par: NDArray[np.float64], tp: NDArray[np.float64], *, x_m: flo
         wx, wy = par[K.PAR["w1x"] + 2 * i], par[K.PAR["w1y"] + 2 * i]
         cvx, cvy = vpx - yaw_rate_radps * wy, vpy + yaw_rate_radps * wx
         st[b + K.W["delta"]] = delta[i]
+        st[b + K.W["delta_kin"]] = delta[i]
         st[b + K.W["omega"]] = (math.cos(delta[i]) * cvx + math.sin(delta[i]) * cvy) / res[9]
         st[b + K.W["sigx"]], st[b + K.W["sigy"]] = res[7], res[8]
         st[b + K.W["re"]], st[b + K.W["kya"]], st[b + K.W["mux"]] = res[9], nw * res[6], res[10]
@@ -317,7 +351,10 @@ class PlatformResult(Signals):
         ``kappa{i}, alpha{i}_rad``, steering ``delta{i}_rad, delta_rate{i}_radps,
         delta_ref{i}_rad, steer_torque{i}_nm``, wheel speed ``omega{i}_radps``, drive torque at
         the wheel ``torque{i}_nm`` (actual) and ``torque_cmd{i}_nm``, friction utilisation
-        ``mu_use{i}`` (actual |F|/(mu F_z)) and ``mu_dem{i}`` (of the distributed demand).
+        ``mu_use{i}`` (actual |F|/(mu F_z)), ``mu_dem{i}`` (of the distributed demand) and the
+        driving-resistance torque on the wheel ``resist{i}_nm`` (negative when rolling forwards).
+        The drive torque is capped by the motor's peak power and by the accumulator's share
+        (:func:`accumulator_wheel_power_limit_w`).
     summary : dict
         ``steps``, ``dt_s``, ``beyond_friction_steps``, ``lift_off_steps``, ``max_mu_use``,
         ``max_position_error_m``.
@@ -462,15 +499,15 @@ def reference_step(par, tp, st, ref, dt):
         cv = kv_all[i]
         spd = float(np.hypot(*cv))
         wv = min(spd / par[P["v_blend"]], 1.0)
-        d = (wv * cv / spd if spd > 0 else np.zeros(2))
-        if float(cv @ fd) < 0.0:
-            d = -d
-        ff = dist_ff.forces_n[i]
-        ffmag = float(np.hypot(*ff))
-        if ffmag > 0:
-            d = d + (1 - wv) * min(ffmag / par[P["f_blend"]], 1.0) * ff / ffmag
-        dref, dsign = kinematic_steering(d, delta[i])
+        d, cert = blend_steering_line(cv, dist_ff.forces_n[i], par[P["v_blend"]], par[P["f_blend"]],
+                                      par[P["steer_full_rate_force"]])
+        dkin = st[bi + Wi["delta_kin"]]
+        dref, dsign = kinematic_steering(d, dkin)
         dref, dsign = float(dref), float(dsign)
+        if cert < 1.0:  # the target moves at most at cert times the steering rate limit
+            lim = float(cert) * par[P["steer_rate_max"]] * dt
+            dref = float(np.clip(dref, dkin - lim, dkin + lim))
+        st[bi + Wi["delta_kin"]] = dref
         if par[P["slip_ff_iterations"]] > 0 and wv > 0 and st[bi + Wi["kya"]] < 0:
             kin = dref
             dsign = 1.0 if math.cos(kin) * cv[0] + math.sin(kin) * cv[1] >= 0.0 else -1.0
@@ -482,7 +519,7 @@ def reference_step(par, tp, st, ref, dt):
         re, omega, drate = st[bi + Wi["re"]], st[bi + Wi["omega"]], st[bi + Wi["delta_rate"]]
         cd, sd = math.cos(delta[i]), math.sin(delta[i])
         along = cd * (a_dem[0] - rdd * w[i, 1]) + sd * (a_dem[1] + rdd * w[i, 0])
-        tcmd = fw_dem[i, 0] * re + par[P["wheel_inertia"]] * along / re - st[bi + Wi["my"]]
+        tcmd = (fw_dem[i, 0] * re + par[P["wheel_inertia"]] * along / re - st[bi + Wi["my"]]) * par[P["drive_on"]]
         tlim = par[P["wheel_torque_max"]]
         if omega != 0:
             tlim = min(tlim, par[P["power_max"]] / abs(omega))
@@ -504,7 +541,9 @@ def reference_step(par, tp, st, ref, dt):
                                            np.float64(abs(vxw)))]
         ftx, fty = nw * res[0], nw * res[1]
         mz = nw * sv * res[2] * par[P["aligning_on"]]
-        my = nw * sv * res[4] * min(abs(vxw) / par[P["v_roll_smooth"]], 1.0)
+        vwh = omega * re
+        my = (-float(np.clip(vwh / par[P["v_roll_smooth"]], -1.0, 1.0)) * max(fz, 0.0) / par[P["g"]]
+              * (par[P["resist_k0"]] + par[P["resist_k1"]] * abs(vwh)) * re)
         res[6] *= nw
         st[bi + Wi["u"]], st[bi + Wi["v"]], st[bi + Wi["my"]] = u1, v1, my
         if fz > 0:
@@ -528,8 +567,8 @@ def reference_step(par, tp, st, ref, dt):
         st[bi + Wi["torque"]] = tcmd + (tact - tcmd) * math.exp(-dt / lag) if lag > 0 else tcmd
         wheel_torque_total[i] = tst + mz + mb
         o = K.NB + K.NW * i
-        out[o:o + 15] = [fz, ftx, fty, mz, kap, alp, 0, 0, dref, tst, 0, tact, tcmd, mu_use,
-                         float(dist.friction_utilisation[i])]
+        out[o:o + 16] = [fz, ftx, fty, mz, kap, alp, 0, 0, dref, tst, 0, tact, tcmd, mu_use,
+                         float(dist.friction_utilisation[i]), my]
         out[K.NB - 1] = max(out[K.NB - 1], 1.0 if fz <= 0 else 0.0)
     a_e = rot @ fsum / m
     rdot = (msum - react) / jz

@@ -41,6 +41,8 @@ _PAR_NAMES = (
     "head_x", "head_y",
     "bore_radius", "bore_rate0", "bore_v_fade", "aligning_on", "steer_reference_weight",
     "wheels_per_unit",
+    "resist_k0", "resist_k1", "drive_on",              # driving resistance F_R = m (k0 + k1 v); 0 = coast
+    "steer_full_rate_force",                           # wheel force at which the target may jump, N
 )
 PAR: dict[str, int] = {n: i for i, n in enumerate(_PAR_NAMES)}
 N_PAR = len(_PAR_NAMES)
@@ -48,8 +50,9 @@ N_PAR = len(_PAR_NAMES)
 _ST_NAMES = ("x", "y", "psi", "vx", "vy", "r", "apx", "apy", "rdot")
 ST: dict[str, int] = {n: i for i, n in enumerate(_ST_NAMES)}
 WHEEL0 = 10
-WSTRIDE = 12
-_W_NAMES = ("delta", "delta_rate", "omega", "torque", "u", "v", "sigx", "sigy", "re", "kya", "mux", "my")
+WSTRIDE = 13
+_W_NAMES = ("delta", "delta_rate", "omega", "torque", "u", "v", "sigx", "sigy", "re", "kya", "mux", "my",
+            "delta_kin")  # delta_kin: the (rate-limited) kinematic steering target
 W: dict[str, int] = {n: i for i, n in enumerate(_W_NAMES)}
 N_ST = WHEEL0 + 3 * WSTRIDE
 
@@ -66,7 +69,7 @@ _BODY_CHANNELS = (
 _WHEEL_CHANNELS = (
     "fz{}_n", "fx{}_n", "fy{}_n", "mz{}_nm", "kappa{}", "alpha{}_rad", "delta{}_rad",
     "delta_rate{}_radps", "delta_ref{}_rad", "steer_torque{}_nm", "omega{}_radps", "torque{}_nm",
-    "torque_cmd{}_nm", "mu_use{}", "mu_dem{}",
+    "torque_cmd{}_nm", "mu_use{}", "mu_dem{}", "resist{}_nm",
 )
 CHANNELS: tuple[str, ...] = _BODY_CHANNELS + tuple(
     c.format(i + 1) for i in range(3) for c in _WHEEL_CHANNELS)
@@ -118,6 +121,51 @@ def nearest_heading(dx, dy, current):  # pragma: no cover - jitted
     elif d < -0.5 * math.pi:
         d += math.pi
     return current + d, sign
+
+
+@njit(cache=True)
+def steering_direction(kx, ky, cv, wv, fx, fy, fmag, f_blend, f_full):  # pragma: no cover - jitted
+    """Line the kinematic steering aligns wheel i with (``blend_steering_line``).
+
+    The velocity's line (weight wv = min(|v|/v_blend, 1)) and the line of the wheel's share of
+    the feed-forward force (weight (1 - wv) min(|F|/f_blend, 1)) are averaged as axial data, on
+    doubled angles: the result does not depend on the sense of either (a wheel rolls along a
+    line and pushes both ways) and turns continuously when the velocity passes 90 deg from the
+    force. Returns ``(dx, dy, c)``: a vector along the line (zero: keep the heading) and the
+    certainty c, the length of the same average with the force weighted by
+    (1 - wv) min(|F|/f_full, 1) (0 ... 1; small where the demand is small or the two lines
+    are perpendicular with about equal weights, 1 when rolling faster than v_blend or pushing
+    with at least f_full). f_full = 0 gives c = 1.
+    """
+    vx2 = 0.0
+    vy2 = 0.0
+    if cv > 0.0:
+        vx2 = wv * (kx * kx - ky * ky) / (cv * cv)
+        vy2 = wv * 2.0 * kx * ky / (cv * cv)
+    fx2 = 0.0
+    fy2 = 0.0
+    wf = 0.0
+    wc = 0.0
+    if fmag > 0.0:
+        fx2 = (fx * fx - fy * fy) / (fmag * fmag)
+        fy2 = 2.0 * fx * fy / (fmag * fmag)
+        wf = (1.0 - wv) * min(fmag / f_blend, 1.0)
+        wc = 1.0 - wv
+        if f_full > 0.0:
+            wc *= min(fmag / f_full, 1.0)
+    cert = 1.0
+    if f_full > 0.0:
+        cert = math.hypot(vx2 + wc * fx2, vy2 + wc * fy2)
+        if cert > 1.0 - 1e-9:  # round-off of unit vectors
+            cert = 1.0
+    dx2 = vx2 + wf * fx2
+    dy2 = vy2 + wf * fy2
+    dm = math.hypot(dx2, dy2)
+    if dm == 0.0:
+        return 0.0, 0.0, cert
+    if dx2 + dm <= 1e-12 * dm:  # doubled angle pi: the line is the y axis
+        return 0.0, 1.0, cert
+    return dx2 + dm, dy2, cert  # along half the doubled angle
 
 
 @njit(cache=True)
@@ -189,7 +237,7 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
     beyond = 0.0
     lift = 0.0
     for i in range(3):
-        b = 10 + 12 * i
+        b = 10 + 13 * i
         wx = par[4 + 2 * i]
         wy = par[5 + 2 * i]
         delta = st[b]
@@ -210,25 +258,22 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
         ky = kvy + kr * wx
         cv = math.hypot(kx, ky)
         wv = min(cv / par[40], 1.0)
-        dx = 0.0
-        dy = 0.0
-        if cv > 0.0:
-            # the wheel rolls along a line: take the velocity's sense that agrees with the force,
-            # so that the blend never cancels when the velocity reverses
-            sg = wv / cv
-            if kx * fdx + ky * fdy < 0.0:
-                sg = -sg
-            dx = sg * kx
-            dy = sg * ky
         # at standstill the wheel turns towards its share of the feed-forward demand; the
         # feedback part follows creeping errors and made the steering hunt
         sfx, sfy, _ = distributed_force(par, afx, afy, ref[8], i)
         smag = math.hypot(sfx, sfy)
-        if smag > 0.0:
-            wf = (1.0 - wv) * min(smag / par[41], 1.0) / smag
-            dx += wf * sfx
-            dy += wf * sfy
-        dref, dsign = nearest_heading(dx, dy, delta)
+        dx, dy, cert = steering_direction(kx, ky, cv, wv, sfx, sfy, smag, par[41], par[61])
+        # the nearer heading seen from the last target, which moves at most at the steering
+        # rate limit times the certainty (a small or ill-defined demand is followed slowly)
+        dkin = st[b + 12]
+        dref, dsign = nearest_heading(dx, dy, dkin)
+        if cert < 1.0:
+            lim = cert * par[29] * dt
+            if dref > dkin + lim:
+                dref = dkin + lim
+            elif dref < dkin - lim:
+                dref = dkin - lim
+        st[b + 12] = dref
         # ---- enhanced controller: slip-angle feed-forward from the linearised tyre
         nit = int(par[48])
         if nit > 0 and wv > 0.0 and st[b + 9] < 0.0:
@@ -251,7 +296,7 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
         re = st[b + 8]
         fxw_dem = cd * fdx + sd * fdy
         along = cd * (apx - rdd * wy) + sd * (apy + rdd * wx)  # demanded contact acceleration
-        tcmd = fxw_dem * re + par[32] * along / re - st[b + 11]  # + rolling-resistance feed-forward
+        tcmd = (fxw_dem * re + par[32] * along / re - st[b + 11]) * par[60]  # + resistance feed-forward
         tlim = par[34]
         if abs(omega) * tlim > par[35]:
             tlim = par[35] / abs(omega)
@@ -284,7 +329,11 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
         ftx = nw * res[0]
         fty = nw * res[1]
         mz = nw * sv * res[2] * par[55]
-        my = nw * sv * res[4] * min(abs(vxw) / par[47], 1.0)
+        # driving resistance (powertrain model): this wheel's load share of m (k0 + k1 |v|) at
+        # its rolling speed omega re, against the wheel speed with a linearly smoothed sign
+        vwh = omega * re
+        sgn = min(max(vwh / par[47], -1.0), 1.0)
+        my = -sgn * max(fz, 0.0) / par[3] * (par[58] + par[59] * abs(vwh)) * re
         st[b + 4] = u1
         st[b + 5] = v1
         st[b + 11] = my
@@ -336,6 +385,7 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
         out[o + 12] = tcmd
         out[o + 13] = mu_use
         out[o + 14] = mu_dem
+        out[o + 15] = my
         # steering acceleration needs the platform's yaw acceleration: stash the torques
         out[o + 6] = tst + mz + mb  # temporarily: total torque on the wheel unit
     # ---------------- body
@@ -343,7 +393,7 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
     aey = (s * fsum_x + c * fsum_y) / m
     rdot = (msum - steer_react) / jz
     for i in range(3):
-        b = 10 + 12 * i
+        b = 10 + 13 * i
         o = NB + NW * i
         dacc = out[o + 6] / par[26] - rdot
         st[b + 1] += dacc * dt

@@ -1,0 +1,173 @@
+"""``wmds energy`` and ``wmds powertrain identify`` (registered on the main app by :func:`register`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from wmds._errors import ParameterError
+
+EXPERIMENTS = ("coasting", "holding", "acceleration")
+
+
+def _identify(experiment: str, file: Path | None, virtual: bool, design, map_out: Path | None) -> dict:
+    """Run one identification experiment; JSON-ready result."""
+    from wmds.powertrain import EfficiencyMap
+    from wmds.powertrain import _identify as idf
+
+    if experiment not in EXPERIMENTS:
+        raise ParameterError(f"--experiment {experiment!r}: choose one of {', '.join(EXPERIMENTS)}")
+    if (file is None) == (not virtual):
+        raise ParameterError("give either a measured CSV FILE or --virtual (simulate the experiment)")
+    log = idf.read_log(file, experiment) if file is not None else None
+    source = str(file) if file is not None else f"virtual prototype ({design.name})"
+    pt = design.powertrain
+    res: dict = {"experiment": experiment, "source": source, "design": design.name}
+    if experiment == "coasting":
+        log = log if log is not None else idf.run_coasting(design)
+        m_rot = idf.virtual_rotating_mass_kg(design) if virtual else idf.rotating_mass_kg(design)
+        fit = idf.identify_coasting(log, mass_kg=design.platform.mass_kg, rotating_mass_kg=m_rot)
+        res.update(fit)
+        if virtual:
+            res["true_k0_mps2"], res["true_k1_per_s"] = pt.resistance_k0_mps2, pt.resistance_k1_per_s
+    elif experiment == "holding":
+        log = log if log is not None else idf.run_holding(design)
+        res.update(idf.identify_holding(log))
+        if virtual:
+            from wmds.powertrain import holding_coefficients
+            res["true_p2_w_per_nm2"], res["true_p1_w_per_nm"], res["true_p0_w"] = holding_coefficients(design)
+    else:
+        log = log if log is not None else idf.run_acceleration(design)
+        # the grid (and, for --virtual, the truth) of the design's loss model
+        grid = EfficiencyMap.for_design(design.model_copy(
+            update={"powertrain": pt.model_copy(update={"efficiency_map": "loss-model"})}))
+        emap, ok = idf.identify_efficiency_map(log, grid.speed_radps, grid.torque_nm)
+        res.update({"grid_points": int(ok.size), "identified_points": int(ok.sum()),
+                    "speed_radps": emap.speed_radps.tolist(), "torque_nm": emap.torque_nm.tolist(),
+                    "efficiency": emap.efficiency.tolist(), "identified": ok.tolist(),
+                    "max_efficiency": float(emap.efficiency[ok].max())})
+        if virtual:
+            import numpy as np
+            err = np.abs(emap.efficiency - grid.efficiency)[ok & (grid.torque_nm[None, :] >= 0.05 * grid.torque_nm[-1])]
+            res["max_abs_error_vs_true_above_5pct_torque"] = float(err.max()) if err.size else None
+        if map_out is not None:
+            emap.write_csv(map_out)
+            res["map_file"] = str(map_out)
+    return res
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``energy`` and the ``powertrain`` sub-app (``identify``) to ``app``."""
+    pt_app = typer.Typer(help="Powertrain: identification experiments (coasting, holding torque, efficiency map).",
+                         no_args_is_help=True)
+    app.add_typer(pt_app, name="powertrain")
+
+    @pt_app.command("identify")
+    def identify(
+        file: Annotated[Optional[Path], typer.Argument(help="Measured CSV log (columns: docs/powertrain.md).")] = None,
+        experiment: Annotated[str, typer.Option(help="coasting | holding | acceleration")] = "coasting",
+        virtual: Annotated[bool, typer.Option("--virtual",
+                                              help="Run the experiment on the virtual prototype.")] = False,
+        design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
+        map_out: Annotated[Optional[Path], typer.Option(
+            "--map-out", help="acceleration: write the identified map CSV here.")] = None,
+        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+    ) -> None:
+        """Identify driving resistance (coasting), steering holding power (holding) or the
+        drive efficiency map (acceleration, Table 6.1) from a CSV log or the virtual prototype."""
+        from wmds.cli import _print_json, err, out
+        from wmds.design import load_design
+
+        d = load_design(design)
+        with err.status(f"{experiment} experiment", spinner="dots") if not as_json else _null():
+            res = _identify(experiment, file, virtual, d, map_out)
+        if as_json:
+            _print_json(res)
+            return
+        out.print(f"[bold]{experiment}[/] from {res['source']}")
+        if experiment == "coasting":
+            out.print(f"  F_R = m (k0 + k1 v): k0 = {res['k0_mps2']:.4g} m/s^2, k1 = {res['k1_per_s']:.4g} 1/s "
+                      f"({res['samples']} samples, r.m.s. residual {res['rms_residual_mps'] * 1e3:.2f} mm/s)")
+        elif experiment == "holding":
+            out.print(f"  P_hold = p2 T^2 + p1 T + p0: p2 = {res['p2_w_per_nm2']:.4g} W/(N m)^2, "
+                      f"p1 = {res['p1_w_per_nm']:.4g} W/(N m), p0 = {res['p0_w']:.4g} W ({res['points']} levels)")
+        else:
+            out.print(f"  efficiency map: {res['identified_points']} of {res['grid_points']} grid points identified, "
+                      f"max eta {res['max_efficiency']:.3f}" + (f" -> {res['map_file']}" if "map_file" in res else ""))
+
+    @app.command("energy")
+    def energy(
+        design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
+        scenario_src: Annotated[str, typer.Option("--scenario", help="Scenario .csv/.parquet, or 'urban'.")] = "urban",
+        minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 20.0,
+        seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
+        scale: Annotated[float, typer.Option(help="Motion scaling factor s (the criterion: s = 1).")] = 1.0,
+        session_h: Annotated[float, typer.Option("--session-h", help="Required session length, h.")] = 4.0,
+        accumulator: Annotated[Optional[str], typer.Option(
+            help="Accumulator model: circuit | ideal (default: the design's).")] = None,
+        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+    ) -> None:
+        """Energy study: power per consumer, energy per hour, state of charge, run time and the
+        energy criterion (a session of --session-h hours)."""
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+        from wmds import scenario
+        from wmds.cli import _print_json, err, out
+        from wmds.design import load_design
+        from wmds.powertrain import Accumulator, PowertrainParams
+        from wmds.studies import energy_study
+
+        d = load_design(design)
+        if not (0.0 < scale <= 2.0):
+            raise ParameterError(f"--scale {scale}: must be in (0, 2]")
+        if accumulator not in (None, "circuit", "ideal"):
+            raise ParameterError(f"--accumulator {accumulator!r}: choose circuit or ideal")
+        params = None
+        if accumulator is not None:
+            params = PowertrainParams(accumulator=Accumulator.from_design(d, ideal=accumulator == "ideal"))
+        if scenario_src == "urban":
+            if not (0 < minutes <= 600):
+                raise ParameterError(f"--minutes {minutes}: must be in (0, 600]")
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                      console=err, disable=as_json, transient=True) as bar:
+            task = bar.add_task("scenario", total=3)
+            if scenario_src == "urban":
+                motion = scenario.urban_parcours(minutes, seed=seed)
+            else:
+                motion = scenario.VehicleMotion.read(scenario_src, sample_rate_hz=1000.0)
+            bar.update(task, completed=1, description="motion cueing + platform")
+
+            def step(done: int, total: int, label: str) -> None:
+                nxt = {"motion cueing + platform": "energy", "energy": "done"}.get(label, label)
+                bar.update(task, completed=1 + done, description=nxt)
+
+            study = energy_study(d, motion, scale=scale, session_h=session_h, params=params, progress=step)
+        s = {**study.summary, "scenario": scenario_src}
+        if scenario_src == "urban":
+            s.update({"minutes": minutes, "seed": seed})
+        if as_json:
+            _print_json(s)
+            return
+        c = s["energy_criterion"]
+        out.print(f"[bold]wmds energy[/] {d.name}, {scenario_src} {s['duration_s'] / 60:.1f} min at s = {scale:g} "
+                  f"({s['accumulator_model']} accumulator)")
+        out.print(f"  energy {s['energy_kwh']:.3f} kWh, {s['energy_per_hour_kwh']:.2f} kWh/h; mean power "
+                  f"{s['mean_power_w'] / 1e3:.2f} kW, peak {s['peak_power_w'] / 1e3:.1f} kW; min SoC {s['min_soc']:.3f}")
+        by = s["energy_by_consumer_kwh"]
+        out.print("  by consumer: " + ", ".join(f"{k} {v:.3f} kWh" for k, v in by.items())
+                  + f"; recuperated {s['recuperated_kwh']:.3f} kWh, losses {s['losses_kwh']:.3f} kWh")
+        rt = c["run_time_h"]
+        verdict = "[green]PASSED[/]" if c["passed"] else "[red]FAILED[/]"
+        out.print(f"  run time full to empty {rt:.2f} h vs session {c['session_h']:g} h: {verdict} "
+                  f"(margin {c['margin_h']:+.2f} h, {c['margin_ratio']:+.0%})" if rt is not None
+                  else f"  the run did not discharge the accumulator: {verdict}")
+
+
+class _null:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False

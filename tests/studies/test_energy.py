@@ -1,0 +1,96 @@
+"""Energy study and its CLI: summary keys with units, internal consistency of energy, power and
+run time, the criterion's verdict and margin; ``wmds powertrain identify`` JSON and errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from wmds.cli import main
+from wmds.design import load_design
+from wmds.scenario import urban_parcours
+from wmds.studies import energy_study
+
+D = load_design("morpheus")
+
+
+@pytest.fixture(scope="module")
+def study():
+    return energy_study(D, urban_parcours(1.0, seed=3), scale=0.7, session_h=4.0)
+
+
+def test_summary_is_consistent(study):
+    s = study.summary
+    for key in ("energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "min_soc", "run_time_h",
+                "energy_by_consumer_kwh", "recuperated_kwh", "losses_kwh", "energy_criterion"):
+        assert key in s
+    hours = s["duration_s"] / 3600
+    assert s["energy_per_hour_kwh"] == pytest.approx(s["energy_kwh"] / hours)
+    assert s["mean_power_w"] == pytest.approx(s["energy_kwh"] * 3.6e6 / s["duration_s"])
+    assert s["peak_power_w"] >= s["mean_power_w"] > 0
+    assert sum(s["energy_by_consumer_kwh"].values()) == pytest.approx(s["energy_kwh"])
+    # run time: nominal energy over the power drawn from the cells (terminal + R I^2)
+    chem_kw = (s["energy_kwh"] + s["losses_by_kind_kwh"]["accumulator_internal"]) / hours
+    assert s["run_time_h"] == pytest.approx(D.accumulator.energy_wh / 1000 / chem_kw)
+    c = s["energy_criterion"]
+    assert c["passed"] == (c["run_time_h"] >= 4.0)
+    assert c["margin_h"] == pytest.approx(c["run_time_h"] - 4.0)
+    # state of charge falls by the charge drawn, and never below the minimum reported
+    soc = study.energy["soc"]
+    assert soc[-1] < 1.0 and soc.min() == pytest.approx(s["min_soc"])
+    assert np.all(np.isfinite(study.energy["p_total_w"]))
+
+
+def test_figure_draws(study):
+    from wmds.report._figures_power import energy_figure
+
+    fig = energy_figure(study.energy)
+    assert len(fig.axes) == 3
+
+
+def _cli(capsys, *args):
+    code = main(list(args))
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err
+
+
+def test_cli_energy_json_keys(capsys):
+    code, out, err = _cli(capsys, "energy", "--minutes", "0.5", "--scale", "0.7", "--json")
+    assert code == 0, err
+    s = json.loads(out)
+    for key in ("energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "run_time_h", "min_soc",
+                "energy_by_consumer_kwh", "energy_criterion"):
+        assert key in s
+    assert set(s["energy_by_consumer_kwh"]) == {"drive", "steering", "hexapod", "auxiliaries"}
+    assert {"passed", "margin_h", "session_h"} <= set(s["energy_criterion"])
+    code, out, err = _cli(capsys, "energy", "--minutes", "0.5", "--accumulator", "ideal")
+    assert code == 0 and "run time" in out
+
+
+@pytest.mark.parametrize("experiment, keys", [("coasting", ("k0_mps2", "k1_per_s")),
+                                              ("holding", ("p2_w_per_nm2", "p1_w_per_nm", "p0_w"))])
+def test_cli_identify_virtual(capsys, experiment, keys):
+    code, out, err = _cli(capsys, "powertrain", "identify", "--experiment", experiment, "--virtual", "--json")
+    assert code == 0, err
+    res = json.loads(out)
+    assert all(k in res for k in keys)
+
+
+def test_cli_identify_csv_and_errors(capsys, tmp_path):
+    path = tmp_path / "coast.csv"
+    t = np.arange(0, 30, 0.01)
+    v = 6.0 - 0.2 * t
+    rows = "\n".join(f"{a:.3f},{b:.5f}" for a, b in zip(t, v) if b > 0)
+    path.write_text("t_s,v_mps\n" + rows + "\n")
+    code, out, err = _cli(capsys, "powertrain", "identify", str(path), "--experiment", "coasting", "--json")
+    assert code == 0, err
+    # the log's deceleration also spins up/down the wheels: k0 = 0.2 (m + 3 J_w/R^2) / m
+    from wmds.powertrain._identify import rotating_mass_kg
+    m = D.platform.mass_kg
+    assert json.loads(out)["k0_mps2"] == pytest.approx(0.2 * (m + rotating_mass_kg(D)) / m, rel=1e-6)
+    code, out, err = _cli(capsys, "powertrain", "identify", "--experiment", "coasting", "--json")
+    assert code == 1 and "--virtual" in err
+    code, out, err = _cli(capsys, "energy", "--scale", "5", "--json")
+    assert code == 1 and "--scale" in err
