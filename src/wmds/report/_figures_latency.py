@@ -1,0 +1,84 @@
+"""Report figure of the acceleration-cue latency study (matplotlib, Agg backend)."""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from wmds.design import Design  # noqa: E402
+
+
+def latency_figure(design: Design, study: dict, params=None):
+    """Worst-case step response with its indicator times, and the WMDS against passenger cars.
+
+    Parameters
+    ----------
+    design : Design
+        The design the study ran on (the worst condition is simulated again, a few ms).
+    study : dict
+        Result of :func:`wmds.latency.latency_study` (or ``latency_summary_for_report``).
+    params : LatencyParams, optional
+        The parameters of the study (default: as ``study["quick"]`` implies).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from wmds.latency import LatencyCondition, LatencyParams, indicator_times, run_condition
+
+    p = params or (LatencyParams.quick() if study.get("quick", True) else LatencyParams())
+    run = run_condition(design, LatencyCondition(**study["worst_condition"]), p)
+    e = run.entry
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11.5, 4.4), gridspec_kw={"width_ratios": [1.25, 1]})
+    t_ms = run.t_s * 1e3
+    keep = t_ms <= 250.0
+    target = e["amplitude_mps2"] if e["kind"] == "step" else None
+    sense = 1.0 if target is None or target > 0 else -1.0
+    ax.plot(t_ms[keep], sense * run.demand_mps2[keep], color="0.3", lw=1.2, ls="--", label="demand")
+    ax.plot(t_ms[keep], sense * run.measured_mps2[keep], color="C0", lw=0.7, alpha=0.6,
+            label="measured (noise + filter)")
+    ax.plot(t_ms[keep], sense * run.clean_mps2[keep], color="C0", lw=1.6, label="at the driver (filtered)")
+    ind = indicator_times(run.t_s, run.measured_mps2, 0.0, target_mps2=target,
+                          gain_threshold_mps2=study.get("gain_threshold_mps2", 0.2))
+    for t_ind, level, name, col in ((ind.iacl50_s, ind.level50_mps2, "IACL_50%", "C3"),
+                                    (ind.iaclgain_s, study.get("gain_threshold_mps2", 0.2), "IACL_gain", "C2")):
+        ax.axhline(level, color=col, lw=0.8, ls=":")
+        if math.isfinite(t_ind):
+            ax.axvline(t_ind * 1e3, color=col, lw=1.0)
+            ax.text(t_ind * 1e3, level, f" {name} {t_ind * 1e3:.0f} ms", color=col, fontsize=8, va="bottom")
+    ax2 = ax.twinx()
+    ax2.plot(t_ms[keep], np.degrees(run.wheel_angle_rad[keep]), color="C1", lw=1.0, label="wheel 1 angle")
+    ax2.set_ylabel("wheel 1 steering angle, deg", color="C1")
+    ax.set_xlabel("time after the step, ms")
+    ax.set_ylabel(f"{e['direction']} acceleration along the demand, m/s^2")
+    ax.set_title(f"worst case {e['case']}: {e['direction']} step at {e['speed_mps']:g} m/s, "
+                 f"wheels {e['misalignment_deg']:.0f} deg off", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+
+    rows = study["comparison"]["rows"]
+    labels = [r["condition"] + ("" if i == 0 or rows[i - 1]["condition"] != r["condition"] else " (2)")
+              for i, r in enumerate(rows)]
+    x = np.arange(len(rows))
+    w = 0.27
+    bx.bar(x - w, [r["electric_iacl50_s"] * 1e3 for r in rows], w, color="C2", label="electric car")
+    bx.bar(x, [r["combustion_iacl50_s"] * 1e3 for r in rows], w, color="0.6", label="combustion car")
+    bx.bar(x + w, [(r["wmds_iacl50_s"] or 0.0) * 1e3 for r in rows], w, color="C0", label="WMDS (longitudinal)")
+    xl = len(rows)
+    bx.bar(xl - w / 2, study["comparison"]["car_lateral_response_s"] * 1e3, w, color="C1", label="car lateral response")
+    bx.bar(xl + w / 2, study["worst_iacl50_s"] * 1e3, w, color="C3", label=f"WMDS worst case {study['worst_case']}")
+    lim = study["verdict"]["iacl50_limit_s"] * 1e3
+    bx.axhline(lim, color="k", lw=0.8, ls="--")
+    bx.text(xl + 0.5, lim, f"limit {lim:.0f} ms", fontsize=7, ha="right", va="bottom")
+    bx.set_xticks(list(x) + [xl], labels + ["lateral / worst"], rotation=25, ha="right", fontsize=7)
+    bx.set_ylabel("IACL_50%, ms")
+    bx.grid(True, axis="y", alpha=0.3)
+    bx.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,180 @@
+"""Latency of the virtual prototype: physics of the re-orientation, the study and the CLI."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from wmds.cli import main
+from wmds.design import load_design
+from wmds.latency import (
+    CASES,
+    LatencyCondition,
+    LatencyParams,
+    latency_study,
+    latency_summary_for_report,
+    run_condition,
+)
+from wmds.latency._vehicle import relaxed_steering_step
+from wmds.scenario import SingleTrackParams
+
+MORPHEUS = load_design("morpheus")
+CLEAN = LatencyParams(noise_rms_mps2=0.0, repetitions=1, window_s=0.6)  # noise-free, short
+
+
+def standstill_lateral(design, misalignment_rad, amplitude=2.0, params=CLEAN):
+    """Lateral (y) step at standstill with the wheels ``misalignment_rad`` off the demand."""
+    cond = LatencyCondition("2", "step", "lateral", amplitude, 0.0, wheel_angle_rad=math.pi / 2 - misalignment_rad,
+                            heading_offset_rad=math.pi / 2)
+    return run_condition(design, cond, params)
+
+
+def with_steering_time(design, t90):
+    wu = design.wheel_unit
+    steering = wu.steering.model_copy(update={"step_90deg_time_s": t90})
+    return design.model_copy(update={"wheel_unit": wu.model_copy(update={"steering": steering})})
+
+
+def steer_acc_max(t90, fraction=1.05):
+    """The steering drive's torque limit over its inertia (docs/platform-dynamics.md)."""
+    return 4 * (math.pi / 2) / (fraction * t90) ** 2
+
+
+def test_latency_grows_with_wheel_misalignment_at_standstill():
+    runs = [standstill_lateral(MORPHEUS, math.radians(m)).entry for m in (0, 30, 60, 90)]
+    assert [r["case"] for r in runs] == ["2.1.2"] * 4
+    i50 = [r["iacl50_s"] for r in runs]
+    ig = [r["iaclgain_s"] for r in runs]
+    assert all(b > a for a, b in zip(i50, i50[1:])), i50
+    assert all(b >= a for a, b in zip(ig, ig[1:])), ig
+    # aligned wheels push at once: the drive lag and the filter only (well below the 90 deg case)
+    assert i50[0] < 0.5 * i50[-1]
+
+
+def test_reorientation_is_bounded_below_by_the_time_optimal_steering_step():
+    run = standstill_lateral(MORPHEUS, math.pi / 2)
+    e = run.entry
+    theta = math.pi / 2
+    # |steering acceleration| <= a_max of the drive; the platform's yaw reaction (about 3.5 rad/s^2)
+    # and the aligning moment at standstill add well under 2 %; bore friction only slows it
+    a_eff = 1.02 * steer_acc_max(MORPHEUS.wheel_unit.steering.step_90deg_time_s)
+    # fastest entry into the +-2 % band that still stops inside it: accelerate, then brake to the
+    # speed from which braking stops within 4 % of theta: (2 sqrt(1.02) - sqrt(0.08)) sqrt(theta/a)
+    bound = (2 * math.sqrt(1.02) - math.sqrt(0.08)) * math.sqrt(theta / a_eff)
+    assert e["steer_settle_s"] >= bound
+    # and the model's steering settles within its design time T_90 (+ 5 %: one sample and rounding)
+    assert e["steer_settle_s"] <= 1.05 * MORPHEUS.wheel_unit.steering.step_90deg_time_s
+    # the wheel never turns faster than full acceleration from rest allows
+    t = run.t_s
+    turned = np.abs(run.wheel_angle_rad - run.condition.wheel_angle_rad)
+    # two samples of slack: the record at t holds the state after the step ending there, and
+    # symplectic Euler's delta_k = a dt^2 k (k + 1) / 2 leads the continuous a t^2 / 2 by one sample
+    assert np.all(turned <= 0.5 * a_eff * (t + 2e-3) ** 2)
+    # The wheels must turn before the cue comes: at the 50 % crossing they have turned by a good
+    # part of the 90 deg, and the crossing is no earlier than the time-optimal turn to that angle.
+    # It is not later than the aligned cue by the whole re-orientation: the 50 % level comes
+    # half-way through the turn (the drive's force along the demand grows as the wheel turns, and
+    # the steering reaction yaws the platform, whose tyres then push sideways).
+    aligned = standstill_lateral(MORPHEUS, 0.0).entry
+    k = int(np.searchsorted(t, e["iacl50_s"]))
+    assert turned[k] > math.radians(30)
+    assert e["iacl50_s"] >= math.sqrt(2 * turned[k] / a_eff)
+    assert 0.0 < e["iacl50_s"] - aligned["iacl50_s"] < e["steer_settle_s"]
+
+
+def test_time_optimal_90deg_step_is_the_design_time():
+    # bang-bang without the (non-binding) rate limit: 2 sqrt(theta / a_max) = 1.05 T_90
+    s = latency_summary_for_report(MORPHEUS)
+    assert s["steer_90deg_step_s"] == pytest.approx(1.05 * MORPHEUS.wheel_unit.steering.step_90deg_time_s, rel=1e-9)
+
+
+def test_steering_limited_delay_scales_with_the_steering_time():
+    # with instantaneous drive and tyres the re-orientation phase would scale exactly with T_90
+    # (all steering accelerations ~ 1/T_90^2); bore friction takes a larger share of the weaker
+    # drive, so doubling T_90 at least nearly doubles the delay (10 % for the unscaled ~5 ms lags)
+    slow = with_steering_time(MORPHEUS, 0.2)
+    delay = []
+    for d in (MORPHEUS, slow):
+        misaligned, aligned = standstill_lateral(d, math.pi / 2).entry, standstill_lateral(d, 0.0).entry
+        delay.append(misaligned["iacl50_s"] - aligned["iacl50_s"])
+    assert delay[1] >= 1.8 * delay[0]
+
+
+def test_lateral_step_at_speed_is_read_on_the_lateral_axis():
+    cond = LatencyCondition("2a", "step", "lateral", -2.0, 2.0)  # to the right, at 2 m/s
+    run = run_condition(MORPHEUS, cond, CLEAN)
+    e = run.entry
+    assert e["case"] == "1.1.1" and e["reached"]
+    assert run.clean_mps2[-200:].mean() == pytest.approx(-2.0, rel=0.02)  # tracks the demand
+    assert e["cross_axis_peak_mps2"] < 0.1 * 2.0  # hardly any longitudinal cue
+    # no platform beats an ideal step read through the same filter
+    assert e["iacl50_s"] >= e["ideal_iacl50_s"] > 0.0
+    assert e["vehicle_iacl50_s"] == 0.0
+
+
+def test_relaxed_car_has_no_force_jump_and_the_single_track_steady_state():
+    p = SingleTrackParams()
+    v, sw = 8.0, math.pi / 2
+    t = np.arange(0.0, 4.0, 1e-3)
+    car = relaxed_steering_step(v, sw, t, 0.5, params=p)
+    delta = sw / p.steering_ratio
+    l, k = p.wheelbase_m, p.understeer_gradient_rad_per_mps2
+    assert car["yaw_rate_radps"][-1] == pytest.approx(v * delta / (l + k * v * v), rel=2e-3)  # r/delta
+    assert car["a_y_mps2"][-1] == pytest.approx(v * car["yaw_rate_radps"][-1], rel=2e-3)  # steady circle
+    # the unrelaxed model jumps to c_f delta / m at once; relaxed, after 1 ms (8 mm of travel):
+    # at most c_f delta / m * (v dt / sigma)
+    jump = p.c_f_npr * delta / p.mass_kg
+    assert abs(car["a_y_mps2"][501]) <= jump * v * 1e-3 / 0.5 * 1.01
+
+
+def test_quick_study_keys_verdict_and_worst_case():
+    s = latency_study(MORPHEUS, quick=True)
+    json.dumps(s, allow_nan=False)
+    assert set(s["per_case"]) == set(CASES)
+    done = [e for e in s["cases"] if e["reached"]]
+    assert s["worst_case"] == "2.1.2"  # the spec's worst case: standstill, wheels 90 deg off
+    assert s["worst_iacl50_s"] == pytest.approx(max(e["iacl50_max_s"] - e["vehicle_iacl50_s"] for e in done))
+    v = s["verdict"]
+    assert v["iacl50_margin_s"] == pytest.approx(v["iacl50_limit_s"] - v["iacl50_worst_s"])
+    assert v["pass"] == (v["iacl50_margin_s"] >= 0 and v["iaclgain_margin_s"] >= 0)
+    assert set(v["lower_limit"]) >= {"visual_latency_s", "fastest_iaclgain_s", "margin_s", "pass"}
+    assert [r["condition"] for r in s["comparison"]["rows"]][0] == "standstill"
+    assert s["hexapod_dead_time_included"] is False
+    for e in done:
+        assert e["iacl50_max_s"] >= e["iacl50_s"] and e["iaclgain_max_s"] >= e["iaclgain_s"] >= e["iaclgain_min_s"]
+
+
+def test_cli_latency_json_and_text(capsys, tmp_path):
+    out_file = tmp_path / "latency.json"
+    code = main(["latency", "--quick", "--json", "--out", str(out_file)])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0
+    for key in ("cases", "worst_case", "worst_iacl50_s", "worst_iaclgain_s", "steer_90deg_step_s", "verdict",
+                "comparison"):
+        assert key in data
+    entry = data["cases"][0]
+    for key in ("case", "campaign", "amplitude_mps2", "speed_mps", "iacl50_s", "iacl50_max_s", "iaclgain_s",
+                "iaclgain_max_s"):
+        assert key in entry
+    assert json.loads(out_file.read_text())["worst_case"] == data["worst_case"]
+    code = main(["latency", "--quick"])
+    text = capsys.readouterr().out
+    assert code == 0 and "worst case" in text and "verdict" in text
+    code = main(["latency", "--design", "no-such-design"])
+    assert code == 1 and "error:" in capsys.readouterr().err
+
+
+def test_parameter_errors_say_what_is_wrong():
+    from wmds._errors import ParameterError
+
+    with pytest.raises(ParameterError, match="Nyquist"):
+        LatencyParams(filter_cutoff_hz=600.0)
+    with pytest.raises(ParameterError, match="misalignments_rad"):
+        LatencyParams(misalignments_rad=(math.pi,))
+    with pytest.raises(ParameterError, match="kind"):
+        LatencyCondition("1", "ramp", "lateral", 1.0, 0.0)
+    with pytest.raises(ParameterError, match="positive speed"):
+        LatencyCondition("2b", "steering", "lateral", 0.0, 0.0)
