@@ -5,7 +5,13 @@ floor of 1 mm r.m.s. under the three wheels, single core) and `speedup_vs_scipy`
 `scipy.integrate.solve_ivp` (RK45, rtol 1e-6) on the same model and input in the same process.
 Targets: >= 2e6 steps/s and >= 100x.
 
-    python benchmarks/vertical.py [--seconds 600] [--scipy-seconds 5]
+With `--point-minutes M` (default 60; 0 skips it) it also times one acceptable-surface point
+(`wmds.studies.acceptable_surface`: one floor seed, an M-minute urban parcours at s = 0.7, the
+nonlinear tyre, exceedance 0, without the disturbance evaluation) and reports its stages:
+`point_s` (target < 60 s for 60 min), of which `point_horizontal_s` is the horizontal chain that
+any vertical study needs first (the same process runs it once more alone as the baseline).
+
+    python benchmarks/vertical.py [--seconds 600] [--scipy-seconds 5] [--point-minutes 60]
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seconds", type=float, default=600.0, help="simulated time for the kernel")
     ap.add_argument("--scipy-seconds", type=float, default=5.0, help="simulated time for solve_ivp")
+    ap.add_argument("--point-minutes", type=float, default=60.0, help="scenario of the acceptable-surface point")
     args = ap.parse_args()
     p = VerticalParams.from_design(load_design("morpheus-vd2019"))
     arr = p.as_array()
@@ -63,6 +70,9 @@ def main() -> None:
     integrate.solve_ivp(rhs, (0, t_eval[-1]), np.zeros(6), t_eval=t_eval, rtol=1e-6, atol=1e-12, max_step=DT)
     scipy_s = time.perf_counter() - t0
     scipy_steps_per_s = m / scipy_s
+    point = {}
+    if args.point_minutes > 0:
+        point = _point(args.point_minutes)
     print(json.dumps({
         "benchmark": "vertical",
         "steps_per_s": steps_per_s,
@@ -70,8 +80,28 @@ def main() -> None:
         "kernel_wall_s": kernel_s,
         "scipy_steps_per_s": scipy_steps_per_s,
         "speedup_vs_scipy": steps_per_s / scipy_steps_per_s,
-        "targets": {"steps_per_s": 2e6, "speedup_vs_scipy": 100},
+        **point,
+        "targets": {"steps_per_s": 2e6, "speedup_vs_scipy": 100, "point_s": 60.0},
     }))
+
+
+def _point(minutes: float) -> dict:
+    from wmds.scenario import urban_parcours
+    from wmds.studies import acceptable_surface, horizontal_run
+
+    design = load_design("morpheus-vd2019")
+    motion = urban_parcours(minutes, seed=0)
+    acceptable_surface(design, minutes=0.5, seeds=1, disturbances=False)  # compile everything
+    t0 = time.perf_counter()
+    res = acceptable_surface(design, scale=0.7, exceedance=0.0, motion=motion, seeds=1, disturbances=False)
+    point_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    horizontal_run(design, motion, scale=0.7, record_every=10)
+    horizontal_s = time.perf_counter() - t0
+    return {"point_minutes": minutes, "point_s": point_s, "point_horizontal_s": horizontal_s,
+            "point_vertical_share": 1.0 - horizontal_s / point_s,
+            "point_roughness_coefficient_m3": res["roughness_coefficient_m3"],
+            "point_evaluations": res["seeds"][0]["by_exceedance"]["0"]["evaluations"]}
 
 
 if __name__ == "__main__":

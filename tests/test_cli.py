@@ -191,6 +191,24 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
     assert not list(out_dir.glob(".*part*"))  # no temporary files left behind
     hor = summary["horizontal"]
     assert hor["scale"] == 0.7 and hor["tracking_rms_mps2"] >= 0 and "left_driving_area" in hor
+    ver = summary["vertical"]
+    acc = ver["acceptable"]
+    # the first floor seed of the search is the default floor's: a_v ~ sqrt(Phi), so the floor at
+    # which its maximum just reaches the threshold is Phi_default (thr / a_v,max)^2; the nonlinear
+    # tyre at the default floor's amplitude (tenths of its static deflection) bends that by < 15 %
+    first = acc["by_exceedance"][0]["roughness_coefficient_m3_per_seed"][0]
+    expected = ver["default_floor_roughness_coefficient_m3"] * (ver["threshold_mps2"] / ver["a_v_max_mps2"]) ** 2
+    assert first == pytest.approx(expected, rel=0.15)
+    assert acc["asphalt"]["acceptable"] == (acc["asphalt"]["roughness_coefficient_m3"] <= acc["roughness_coefficient_m3"])
+    en = summary["energy"]
+    # full to empty at the drive's mean power: the 5.33 kWh pack over P_mean, less the pack's own
+    # R I^2 and the open-circuit-voltage curve (a few per cent)
+    assert en["run_time_h"] == pytest.approx(5328.0 / en["mean_power_w"], rel=0.1)
+    assert en["peak_power_w"] >= en["mean_power_w"] > 0
+    lat = summary["latency"]
+    assert lat["worst_case"] in ("1.1.1", "1.1.2", "1.2", "2.1.1", "2.1.2", "2.2")
+    assert lat["verdict"]["pass"] == (lat["worst_iacl50_s"] <= lat["verdict"]["iacl50_limit_s"]
+                                      and lat["worst_iaclgain_s"] <= lat["verdict"]["iaclgain_limit_s"])
 
 
 def test_surface_generate_opencrg_matches_npz(capsys, tmp_path):

@@ -87,6 +87,25 @@ def run(
         f"max friction use {hor['max_friction_utilisation']:.2f}, farthest {hor['max_distance_from_origin_m']:.1f} m"
         + (" (left the driving area)" if hor["left_driving_area"] else "")
     )
+    ver = summary["vertical"]
+    acc = ver["acceptable"]
+    out.print(
+        f"  vertical: on the default floor a_v reaches {ver['a_v_max_mps2']:.3g} m/s^2 (above "
+        f"{ver['threshold_mps2']:g} m/s^2 {ver['share_above_threshold']:.0%} of the time); acceptable floor at "
+        f"s = {acc['scale']:g}: {acc['roughness_coefficient_m3'] * 1e6:.3g} cm^3, depth gauge "
+        f"{acc['depth_gauge_4m_m'] * 1e3:.3g} mm, class {acc['iso8608_class']}; asphalt (2 mm) is "
+        + ("acceptable" if acc["asphalt"]["acceptable"] else "too rough")
+    )
+    en, lat = summary["energy"], summary["latency"]
+    out.print(
+        f"  energy: {en['energy_per_hour_kwh']:.2f} kWh per hour, peak {en['peak_power_w'] / 1e3:.1f} kW, run time "
+        + (f"{en['run_time_h']:.2f} h" if en["run_time_h"] is not None else "beyond the drive")
+        + f" (criterion {en['session_h']:g} h)"
+    )
+    out.print(
+        f"  latency: worst case {lat['worst_case']}, IACL_50% {lat['worst_iacl50_s'] * 1e3:.0f} ms, IACL_gain "
+        f"{lat['worst_iaclgain_s'] * 1e3:.0f} ms: " + ("passed" if lat["verdict"]["pass"] else "FAILED")
+    )
     out.print(f"  done in {summary['elapsed_s']:.1f} s")
 
 
@@ -525,6 +544,110 @@ def vertical_modes(
 
 
 # --------------------------------------------------------------------------------------------
+# wmds acceptable-surface
+# --------------------------------------------------------------------------------------------
+
+
+def _parse_floats(text: str, option: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ParameterError(f"{option} {text!r}: give comma-separated numbers, e.g. 0,0.1,0.5") from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ParameterError(f"{option} {text!r}: give at least one finite number")
+    return values
+
+
+@app.command("acceptable-surface")
+def acceptable_surface_cmd(
+    design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus-vd2019",
+    tire: Annotated[str, typer.Option(help="'solid' (nonlinear solid tyre) or 'linear' (exact in one run).")] = "solid",
+    scale: Annotated[float, typer.Option(help="Motion scaling factor s.")] = 0.7,
+    exceed: Annotated[str, typer.Option(help="Allowed share(s) of time with a_v above 0.015 m/s^2, e.g. 0 or 0,0.1,0.5.")] = "0",
+    minutes: Annotated[float, typer.Option(help="Length of the urban parcours, min.")] = 60.0,
+    seeds: Annotated[int, typer.Option(help="Floor realisations (median and range).")] = 3,
+    scenario_seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
+    grid: Annotated[bool, typer.Option("--grid", help="Sweep --scales and exceedances 0, 10, 50 %.")] = False,
+    scales: Annotated[str, typer.Option(help="Scaling factors of --grid.")] = "0.5,0.6,0.7,0.8,0.9,1.0",
+    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Folder for the grid's finished points, table and figure.")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """The roughest floor whose vibration the driver does not perceive (05-vertical.md)."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from wmds._io import atomic_path
+    from wmds.design import load_design
+    from wmds.studies import AcceptableSurfaceParams, acceptable_surface, acceptable_surface_grid
+
+    d = load_design(design)
+    params = AcceptableSurfaceParams(tire=tire)
+    exceedances = _parse_floats(exceed, "--exceed") if not grid else [0.0, 0.1, 0.5]
+    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
+                  disable=as_json, transient=True) as bar:
+        task = bar.add_task("acceptable surface", total=1.0)
+
+        def progress(description: str, fraction: float) -> None:
+            bar.update(task, description=description, completed=fraction)
+
+        if grid:
+            result = acceptable_surface_grid(d, scales=_parse_floats(scales, "--scales"), exceedances=exceedances,
+                                             minutes=minutes, seeds=seeds, scenario_seed=scenario_seed,
+                                             params=params, out_dir=out_dir, progress=progress)
+        else:
+            result = acceptable_surface(d, scale=scale, exceedance=exceedances, minutes=minutes, seeds=seeds,
+                                        scenario_seed=scenario_seed, params=params, progress=progress)
+    if grid and out_dir is not None:
+        import pandas as pd
+
+        from wmds.report import _figures as figures
+
+        table = pd.DataFrame([{k: v for k, v in r.items() if not isinstance(v, list)} for r in result["rows"]])
+        with atomic_path(out_dir / "acceptable_surface.csv") as tmp:
+            table.to_csv(tmp, index=False)
+        fig = figures.acceptable_roughness_vs_scale(result)
+        with atomic_path(out_dir / "acceptable_surface.png") as tmp:
+            fig.savefig(tmp, format="png", dpi=120)
+        with atomic_path(out_dir / "acceptable_surface.json") as tmp:
+            tmp.write_text(json.dumps(result, indent=2, default=json_default))
+    if as_json:
+        _print_json(result)
+        return
+    if grid:
+        from rich.table import Table
+
+        tab = Table(title=f"acceptable floor of {d.name} ({tire} tyre, {minutes:g} min, {seeds} seeds)")
+        for col in ("scale", "exceedance", "roughness cm^3 (median)", "range cm^3", "depth gauge 4 m mm", "class"):
+            tab.add_column(col)
+        for r in result["rows"]:
+            lo, hi = r["roughness_coefficient_m3_range"]
+            tab.add_row(f"{r['scale']:g}", f"{r['exceedance']:.0%}", f"{r['roughness_coefficient_m3'] * 1e6:.3g}",
+                        f"{lo * 1e6:.3g} ... {hi * 1e6:.3g}", f"{r['depth_gauge_4m_m'] * 1e3:.3g}", r["iso8608_class"])
+        out.print(tab)
+        out.print(f"asphalt (2 mm depth gauge) is {result['asphalt_roughness_coefficient_m3'] * 1e6:.3g} cm^3; "
+                  f"{result['points_reused']} finished point(s) reused")
+        return
+    for r in result["by_exceedance"]:
+        lo, hi = r["roughness_coefficient_m3_range"]
+        out.print(f"exceedance {r['exceedance']:.0%}: roughness {r['roughness_coefficient_m3'] * 1e6:.3g} cm^3 "
+                  f"({lo * 1e6:.3g} ... {hi * 1e6:.3g}), depth gauge 4 m {r['depth_gauge_4m_m'] * 1e3:.3g} mm, "
+                  f"class {r['iso8608_class']}, time above threshold {r['exceedance_share']:.1%}")
+    a = result["asphalt"]
+    out.print(f"asphalt (2 mm, {a['roughness_coefficient_m3'] * 1e6:.3g} cm^3) is "
+              + ("acceptable" if a["acceptable"] else "too rough"))
+    out.print(f"on that floor: Weber ratio max {result['weber_ratio_max']:.3g}, tilt max {result['tilt_deg_max']:.3g} deg, "
+              f"direction deviation max {result['direction_deviation_deg_max']:.3g} deg ({result['elapsed_s']:.0f} s)")
+
+
+# --------------------------------------------------------------------------------------------
+
+from wmds import _cli_scaling  # noqa: E402
+
+_cli_scaling.register(app)
+from wmds import _cli_power; _cli_power.register(app)  # noqa: E402, E702
+from wmds import _cli_vertical_tools  # noqa: E402
+
+_cli_vertical_tools.register(vertical_app)
+from wmds import _cli_latency; _cli_latency.register(app)  # noqa: E402, E702
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -162,3 +162,74 @@ def wheel_units(run):
     axes[0].legend(fontsize=8, ncol=3)
     fig.tight_layout()
     return fig
+
+
+def acceptable_roughness_vs_scale(grid: dict):
+    """Acceptable roughness coefficient against the scaling factor, one curve per exceedance
+    (median over seeds, the band their range), with the ISO 8608 class limits and asphalt."""
+    fig, ax = plt.subplots(figsize=(7.0, 4.4))
+    rows = grid["rows"]
+    for k, e in enumerate(grid["exceedances"]):
+        sel = [r for r in rows if r["exceedance"] == e]
+        s = np.array([r["scale"] for r in sel])
+        med = np.array([r["roughness_coefficient_m3"] for r in sel]) * 1e6
+        lo = np.array([r["roughness_coefficient_m3_range"][0] for r in sel]) * 1e6
+        hi = np.array([r["roughness_coefficient_m3_range"][1] for r in sel]) * 1e6
+        ax.semilogy(s, med, "o-", color=f"C{k}", label=f"exceedance {e:.0%}")
+        ax.fill_between(s, lo, hi, color=f"C{k}", alpha=0.2, lw=0)
+    ax.axhline(grid["asphalt_roughness_coefficient_m3"] * 1e6, color="0.3", ls="--", lw=1,
+               label="asphalt (2 mm depth gauge)")
+    ax.axhline(surface.class_roughness("A", "upper", waviness=2.0) * 1e6, color="0.6", ls=":", lw=1,
+               label="ISO 8608 class A/B limit")
+    ax.set_xlabel("motion scaling factor s")
+    ax.set_ylabel("acceptable roughness coefficient, cm³")
+    ax.set_title(f"{grid['design']}: acceptable floor ({grid['tire']} tyre)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def vertical_overview(t_s: np.ndarray, a_v: np.ndarray, threshold: float, psd: dict):
+    """Running total vibration value at the head against the threshold; weighted PSDs."""
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 6.2))
+    ax1.plot(t_s, a_v, lw=0.6, color="C0", label="a_v (1 s running, z + pitch + roll)")
+    ax1.axhline(threshold, color="C3", ls="--", lw=1, label=f"perception threshold {threshold:g} m/s²")
+    ax1.set_xlabel("time, s")
+    ax1.set_ylabel("a_v, m/s²")
+    ax1.set_yscale("log")
+    ax1.set_ylim(threshold / 100.0, max(float(np.max(a_v)), threshold) * 2.0)
+    ax1.grid(True, which="both", alpha=0.3)
+    ax1.legend(fontsize=8, loc="lower right")
+    top = 0.0
+    for (name, (f, p)), c in zip(psd.items(), ("C0", "C1", "C2")):
+        keep = f > 0
+        ax2.loglog(f[keep], p[keep], color=c, lw=0.8, label=name)
+        top = max(top, float(np.max(p[keep])))
+    if top > 0:
+        ax2.set_ylim(top * 1e-7, top * 3.0)
+    ax2.set_xlabel("frequency, Hz")
+    ax2.set_ylabel("weighted PSD, (m/s²)²/Hz")
+    ax2.set_xlim(0.5, 100)
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def acceptable_floor_bars(by_exceedance: list[dict], asphalt_phi_m3: float, floor_phi_m3: float):
+    """Acceptable roughness per allowed exceedance beside asphalt and the report's default floor."""
+    fig, ax = plt.subplots(figsize=(7.0, 3.6))
+    labels = [f"acceptable,\n{r['exceedance']:.0%} above" for r in by_exceedance] + ["default floor", "asphalt\n(2 mm)"]
+    values = [r["roughness_coefficient_m3"] for r in by_exceedance] + [floor_phi_m3, asphalt_phi_m3]
+    lo = [r["roughness_coefficient_m3"] - r["roughness_coefficient_m3_range"][0] for r in by_exceedance] + [0, 0]
+    hi = [r["roughness_coefficient_m3_range"][1] - r["roughness_coefficient_m3"] for r in by_exceedance] + [0, 0]
+    colors = ["C0"] * len(by_exceedance) + ["0.5", "0.3"]
+    x = np.arange(len(values))
+    ax.bar(x, np.array(values) * 1e6, color=colors, yerr=np.array([lo, hi]) * 1e6, capsize=3)
+    ax.set_yscale("log")
+    ax.set_xticks(x, labels, fontsize=8)
+    ax.set_ylabel("roughness coefficient, cm³")
+    ax.grid(True, axis="y", which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig

@@ -17,14 +17,25 @@ from wmds.design import Design, load_design, preset_names
 from wmds.report import _figures as figures
 from wmds.report._html import Section, Table, figure_from_matplotlib, write_report
 from wmds.scenario import scenario_stats, urban_parcours
-from wmds.studies import floor_overview, horizontal_run
+from wmds.studies import (
+    ASPHALT_DEPTH_GAUGE_M,
+    DEFAULT_FLOOR_ROUGHNESS_M3,
+    AcceptableSurfaceParams,
+    acceptable_surface,
+    floor_excitation,
+    floor_overview,
+    head_vibration,
+    horizontal_run,
+)
+from wmds.studies._acceptable import vertical_params
+from wmds.vertical import floor_state, modes, simulate_vertical
 
 #: The urban drive of the report's horizontal section [chosen]: short enough for a quick run.
 HORIZONTAL_MINUTES = 3.0
 HORIZONTAL_SCALE = 0.7
 
-#: Best depth gauge over 4 m that asphalt reaches (the theses' target), m.
-ASPHALT_DEPTH_GAUGE_M = 2.0e-3
+#: Floor seeds of the report's acceptable-floor estimate [chosen]: 3, for a median and a spread.
+VERTICAL_SEEDS = 3
 
 
 def _design_section(design: Design) -> Section:
@@ -108,7 +119,7 @@ def _floor_sections(ov, asphalt_phi: float) -> tuple[Section, dict[str, Any]]:
     return sec, data
 
 
-def _horizontal_section(design: Design, seed: int) -> tuple[Section, dict[str, Any]]:
+def _horizontal_section(design: Design, seed: int):
     motion = urban_parcours(HORIZONTAL_MINUTES, seed=seed)
     run = horizontal_run(design, motion, scale=HORIZONTAL_SCALE, record_every=10)
     s = run.summary
@@ -155,6 +166,173 @@ def _horizontal_section(design: Design, seed: int) -> tuple[Section, dict[str, A
     )
     data = {k: v for k, v in s.items() if k != "design"}
     data.update({"minutes": HORIZONTAL_MINUTES, "seed": seed})
+    return sec, data, motion, run
+
+
+def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, dict[str, Any]]:
+    from scipy import signal
+
+    params = AcceptableSurfaceParams()
+    vp = vertical_params(design, params.tire)
+    pl = run.platform
+    exc = floor_excitation(design, motion.t_s, pl.t_s, pl["x_m"], pl["y_m"], pl["psi_rad"], seed=seed, params=params)
+    phi = DEFAULT_FLOOR_ROUGHNESS_M3
+    a_v, _ = head_vibration(vp, exc, phi, tau_s=params.tau_s)
+    k = math.sqrt(phi)
+    res = simulate_vertical(vp, exc.t_s, exc.h_m * k, exc.h_dot_mps * k,
+                            initial_state=floor_state(vp, exc.h_m[0] * k, exc.h_dot_mps[0] * k))
+    fs = 1.0 / float(motion.t_s[1] - motion.t_s[0])
+    psd = {}
+    for name, ch, w in (("z at the head (Wk)", "head_a_z_mps2", "Wk"), ("pitch (We), rad/s²", "pitch_acc_radps2", "We"),
+                        ("roll (We), rad/s²", "roll_acc_radps2", "We")):
+        aw = perception.weight(res[ch], fs, w)
+        psd[name] = signal.welch(aw, fs=fs, nperseg=8192)
+    threshold = design.perception.vibration_total_mps2
+    share = float(np.mean(a_v > threshold))
+    acc = acceptable_surface(design, exceedance=[0.0, 0.1, 0.5], seeds=VERTICAL_SEEDS, floor_seed0=seed,
+                             motion=motion, horizontal=run, params=params)
+    asphalt = acc["asphalt"]
+    zero = acc["by_exceedance"][0]
+    verdict = (
+        f"On the default floor ({phi * 1e6:g} cm^3, class {surface.iso8608_class(phi)}) the running total vibration "
+        f"value at the driver's head reaches {a_v.max():.3g} m/s^2 and is above the {threshold:g} m/s^2 threshold "
+        f"{share:.0%} of the time: the driver " + ("feels" if share > 0 else "does not feel")
+        + f" the floor. Not to feel it at all ({HORIZONTAL_MINUTES:g}-min drive, s = {HORIZONTAL_SCALE:g}) the floor "
+        f"needs a roughness coefficient of at most {zero['roughness_coefficient_m3'] * 1e6:.3g} cm^3 (depth gauge over "
+        f"4 m {zero['depth_gauge_4m_m'] * 1e3:.3g} mm, class {zero['iso8608_class']}); asphalt (2 mm) is "
+        + ("good enough." if asphalt["acceptable"] else
+           f"{asphalt['roughness_coefficient_m3'] / zero['roughness_coefficient_m3']:.3g} times too rough.")
+    )
+    rows = [[f"{r['exceedance']:.0%}", f"{r['roughness_coefficient_m3'] * 1e6:.3g}",
+             f"{r['roughness_coefficient_m3_range'][0] * 1e6:.3g} ... {r['roughness_coefficient_m3_range'][1] * 1e6:.3g}",
+             f"{r['depth_gauge_4m_m'] * 1e3:.3g}", r["iso8608_class"]] for r in acc["by_exceedance"]]
+    rows.append(["asphalt", f"{asphalt['roughness_coefficient_m3'] * 1e6:.3g}", "", "2", surface.iso8608_class(
+        asphalt["roughness_coefficient_m3"])])
+    modes_rows = [[m.name, f"{m.frequency_hz:.2f} Hz", f"{m.damping_ratio:.3f}"] for m in modes(vp)]
+    sec = Section(
+        "Vertical dynamics: the acceptable floor",
+        verdict=verdict,
+        paragraphs=[
+            "The platform has no suspension: its solid tyres (nonlinear static characteristic, rolling "
+            "factor, damping, loss of contact) carry the body in heave, pitch and roll. The floor is sampled "
+            "under the three wheels along the simulated trajectory of the horizontal section; a_v is the 1-s "
+            "running total vibration value at the head (z with Wk; pitch, roll with We and 0.40, 0.63 m/rad). "
+            "The acceptable roughness is the largest one whose a_v stays above the threshold for at most the "
+            "allowed share of the time (bracket and bisect in log roughness, nonlinear tyre), median and range "
+            f"over {VERTICAL_SEEDS} floor realisations. This is a quick estimate on the short drive; the study "
+            "proper is <code>wmds acceptable-surface --minutes 60 --seeds 5</code> and its <code>--grid</code> "
+            "over scaling factors (docs/vertical.md).",
+            f"On the 0 % floor: Weber ratio of floor-induced drive-force variations up to "
+            f"{acc['weber_ratio_max']:.3g} (1-7 m/s^2, isolated wheel at constant torque); static tilt on the "
+            f"tyres under sustained acceleration up to {acc['tilt_deg_max']:.3g} deg, direction error up to "
+            f"{acc['direction_deviation_deg_max']:.3g} deg (JND 6 deg).",
+        ],
+        tables=[Table("Acceptable floor (s = 0.7)", ["allowed time above threshold", "roughness, cm^3 (median)",
+                                                     "range, cm^3", "depth gauge 4 m, mm", "ISO 8608 class"], rows),
+                Table("Modes of the linearised model", ["mode", "natural frequency", "damping ratio"], modes_rows)],
+        figures=[
+            figure_from_matplotlib(figures.vertical_overview(exc.t_s, a_v, threshold, psd),
+                                   "Running total vibration value at the head on the default floor; weighted PSDs"),
+            figure_from_matplotlib(figures.acceptable_floor_bars(acc["by_exceedance"],
+                                                                 asphalt["roughness_coefficient_m3"], phi),
+                                   "Acceptable roughness beside the default floor and asphalt"),
+        ],
+    )
+    data = {
+        "default_floor_roughness_coefficient_m3": phi,
+        "a_v_max_mps2": float(a_v.max()),
+        "share_above_threshold": share,
+        "threshold_mps2": threshold,
+        "acceptable": {k: acc[k] for k in ("roughness_coefficient_m3", "roughness_coefficient_m3_range",
+                                           "depth_gauge_4m_m", "iso8608_class", "exceedance_share", "weber_ratio_max",
+                                           "tilt_deg_max", "direction_deviation_deg_max", "by_exceedance", "asphalt",
+                                           "scale", "minutes")},
+    }
+    return sec, data
+
+
+def _energy_section(design: Design, run) -> tuple[Section, dict[str, Any]]:
+    from wmds.powertrain import evaluate_energy
+    from wmds.report._figures_power import energy_figure
+    from wmds.studies._energy import SESSION_H_DEFAULT
+
+    energy = evaluate_energy(design, run.platform, mca=run.mca)
+    s = energy.summary
+    rt = s["run_time_h"]
+    by = s["energy_by_consumer_kwh"]
+    verdict = (
+        f"{HORIZONTAL_MINUTES:g} min of urban driving at s = {HORIZONTAL_SCALE:g} draw {s['mean_power_w'] / 1e3:.2f} kW on "
+        f"average ({s['energy_per_hour_kwh']:.2f} kWh per hour), peak {s['peak_power_w'] / 1e3:.1f} kW; at that rate the "
+        f"{design.accumulator.energy_wh / 1e3:.3g} kWh accumulator lasts "
+        + (f"{rt:.2f} h" if rt is not None else "longer than the drive shows")
+        + f" against the {SESSION_H_DEFAULT:g} h session of the energy criterion: "
+        + ("passed." if rt is None or rt >= SESSION_H_DEFAULT else "FAILED.")
+        + " The criterion proper is for unscaled driving over an hour: <code>wmds energy --scale 1 --minutes 60</code>."
+    )
+    rows = [[name, f"{value:.3f}"] for name, value in by.items()]
+    rows += [["recuperated", f"{s['recuperated_kwh']:.3f}"], ["losses", f"{s['losses_kwh']:.3f}"],
+             ["total from the accumulator", f"{s['energy_kwh']:.3f}"]]
+    sec = Section(
+        "Power and energy",
+        verdict=verdict,
+        paragraphs=[
+            "Consumers on the high-voltage accumulator (drives with their efficiency map, motoring and "
+            "recuperating; steering with bore torque, holding power and inertia; hexapod) plus constant "
+            "low-voltage auxiliaries, evaluated on the simulated platform of the horizontal section; the "
+            "accumulator is an equivalent circuit (open-circuit voltage over state of charge, internal "
+            "resistance, current and power limits). Many powertrain values are [chosen] estimates "
+            "(docs/powertrain.md, docs/parameters.md).",
+        ],
+        tables=[Table("Energy by consumer, kWh", ["consumer", "energy"], rows)],
+        figures=[figure_from_matplotlib(energy_figure(energy), "Power over time, energy by consumer, state of charge")],
+    )
+    keys = ("energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "min_soc", "run_time_h",
+            "energy_by_consumer_kwh", "recuperated_kwh", "losses_kwh")
+    data = {k: s[k] for k in keys}
+    data.update({"session_h": SESSION_H_DEFAULT, "scale": HORIZONTAL_SCALE, "minutes": HORIZONTAL_MINUTES})
+    return sec, data
+
+
+def _latency_section(design: Design) -> tuple[Section, dict[str, Any]]:
+    from wmds.latency import CASE_DESCRIPTIONS, latency_summary_for_report
+    from wmds.report._figures_latency import latency_figure
+
+    lat = latency_summary_for_report(design)
+    v = lat["verdict"]
+    low = v["lower_limit"]
+    verdict = (
+        f"Worst case {lat['worst_case']} ({CASE_DESCRIPTIONS.get(lat['worst_case'], '')}): IACL_50% "
+        f"{lat['worst_iacl50_s'] * 1e3:.0f} ms (limit {v['iacl50_limit_s'] * 1e3:.0f} ms, margin "
+        f"{v['iacl50_margin_s'] * 1e3:+.0f} ms), IACL_gain {lat['worst_iaclgain_s'] * 1e3:.0f} ms (limit "
+        f"{v['iaclgain_limit_s'] * 1e3:.0f} ms, margin {v['iaclgain_margin_s'] * 1e3:+.0f} ms): "
+        + ("passed" if v["pass"] else "FAILED")
+        + f". Lower limit: the fastest cue ({low['fastest_iaclgain_s'] * 1e3:.0f} ms) "
+        + (f"does not lead the visual cue ({low['visual_latency_s'] * 1e3:.0f} ms)." if low["pass"] else
+           f"leads the visual cue ({low['visual_latency_s'] * 1e3:.0f} ms) by {-low['margin_s'] * 1e3:.0f} ms: "
+           "delay the motion command or speed up the image.")
+    )
+    case_rows = [[c, CASE_DESCRIPTIONS.get(c, ""), f"{d['iacl50_max_s'] * 1e3:.0f}", f"{d['iaclgain_max_s'] * 1e3:.0f}"]
+                 for c, d in lat["per_case"].items()]
+    car_rows = [[r["condition"], f"{r['wmds_iacl50_s'] * 1e3:.0f}",
+                 f"{r['electric_iacl50_s'] * 1e3:.0f} ({r['electric_vehicle']})",
+                 f"{r['combustion_iacl50_s'] * 1e3:.0f} ({r['combustion_vehicle']})"] for r in lat["comparison"]["rows"]]
+    sec = Section(
+        "Motion-cue latency",
+        verdict=verdict,
+        paragraphs=[
+            "Acceleration steps and 90 deg steering steps of the virtual car on the virtual prototype, the "
+            "acceleration at the driver filtered as a measured signal would be (docs/latency.md); the quick "
+            f"campaign here, the full one with <code>wmds latency</code>. Time-optimal 90 deg steering step: "
+            f"{lat['steer_90deg_step_s'] * 1e3:.0f} ms (full-scale requirement "
+            f"{lat['steer_90deg_requirement_s'] * 1e3:.0f} ms).",
+        ],
+        tables=[Table("Worst latency per case, ms", ["case", "condition", "IACL_50%", "IACL_gain"], case_rows),
+                Table("IACL_50% when accelerating, ms", ["initial condition", "WMDS", "electric car", "combustion car"],
+                      car_rows)],
+        figures=[figure_from_matplotlib(latency_figure(design, lat),
+                                        "Worst-case step response with its indicators; the WMDS against cars")],
+    )
+    data = {k: lat[k] for k in ("worst_case", "worst_iacl50_s", "worst_iaclgain_s", "steer_90deg_step_s", "verdict")}
     return sec, data
 
 
@@ -211,7 +389,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
     design = load_design(design_name)
-    steps = ["floor", "relation", "horizontal", "perception", "report"]
+    steps = ["floor", "relation", "horizontal", "vertical", "energy", "latency", "perception", "report"]
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
                   disable=not progress, transient=True) as bar:
         task = bar.add_task("wmds run: floor", total=len(steps))
@@ -220,11 +398,17 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         asphalt_phi = float(ov.relation.roughness(ASPHALT_DEPTH_GAUGE_M))
         floor_sec, floor_data = _floor_sections(ov, asphalt_phi)
         bar.update(task, advance=1, description="wmds run: horizontal dynamics")
-        hor_sec, hor_data = _horizontal_section(design, seed)
+        hor_sec, hor_data, motion, run = _horizontal_section(design, seed)
+        bar.update(task, advance=1, description="wmds run: vertical dynamics and the acceptable floor")
+        ver_sec, ver_data = _vertical_section(design, motion, run, seed)
+        bar.update(task, advance=1, description="wmds run: power and energy")
+        en_sec, en_data = _energy_section(design, run)
+        bar.update(task, advance=1, description="wmds run: motion-cue latency")
+        lat_sec, lat_data = _latency_section(design)
         bar.update(task, advance=1, description="wmds run: perception")
         perc_sec, perc_data = _perception_section(design)
         bar.update(task, advance=1, description="wmds run: report")
-        sections = [_design_section(design), floor_sec, hor_sec, perc_sec]
+        sections = [_design_section(design), floor_sec, hor_sec, ver_sec, en_sec, lat_sec, perc_sec]
         summary = {
             "wmds_version": __version__,
             "design": design.name,
@@ -233,6 +417,9 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
                                      "asphalt_depth_gauge_m": ASPHALT_DEPTH_GAUGE_M,
                                      "asphalt_roughness_coefficient_m3": asphalt_phi},
             "horizontal": hor_data,
+            "vertical": ver_data,
+            "energy": en_data,
+            "latency": lat_data,
             "perception": perc_data,
         }
         write_report(out_dir / "report.html", f"wmds report: {design.name}", sections,

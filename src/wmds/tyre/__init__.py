@@ -15,6 +15,7 @@ See ``docs/tyre.md``.
 from wmds.tyre._kernels import PARAMETER_DEFAULTS, PARAMETER_INDEX, PARAMETER_NAMES
 from wmds.tyre._magic import MagicFormula, TyreForces
 from wmds.tyre._relax import RelaxedSlip, TransientSlip
+from wmds.tyre._rig import constant_torque_response
 from wmds.tyre._tir import read_tir
 
 MORPHEUS_SOLID_TIR = "morpheus_solid.tir"
@@ -28,5 +29,6 @@ __all__ = [
     "RelaxedSlip",
     "TransientSlip",
     "TyreForces",
+    "constant_torque_response",
     "read_tir",
 ]

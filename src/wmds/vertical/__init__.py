@@ -17,13 +17,14 @@ from wmds.vertical._model import (
     modes,
     state_space,
 )
-from wmds.vertical._simulate import CHANNELS, VerticalModel, VerticalResult, simulate_vertical
+from wmds.vertical._simulate import CHANNELS, VerticalModel, VerticalResult, floor_state, simulate_vertical
 
 __all__ = [
     "CHANNELS",
     "HilbertDamping",
     "StaticFit",
     "fit_static_characteristic",
+    "floor_state",
     "hilbert_damping",
     "natural_frequency_psd",
     "Mode",
@@ -35,4 +36,37 @@ __all__ = [
     "modes",
     "simulate_vertical",
     "state_space",
+]
+
+# identification campaign and validation (issue 4, part 3; docs/vertical-identification.md)
+from wmds.vertical._campaign import (
+    Bar,
+    BarCampaign,
+    BarSetup,
+    BarTrials,
+    DecayIdentification,
+    EnvelopeLine,
+    SpeedIdentification,
+    bar_campaign,
+    envelope_line,
+    identify_decay,
+    simulate_bar_trials,
+    synchronise_trials,
+)
+from wmds.vertical._validate import (
+    BandComparison,
+    DistributionComparison,
+    TvvDistribution,
+    band_edges,
+    band_rms,
+    compare_bands,
+    compare_distributions,
+    tvv_distribution,
+)
+
+__all__ += [
+    "Bar", "BarCampaign", "BarSetup", "BarTrials", "DecayIdentification", "EnvelopeLine",
+    "SpeedIdentification", "bar_campaign", "envelope_line", "identify_decay", "simulate_bar_trials",
+    "synchronise_trials", "BandComparison", "DistributionComparison", "TvvDistribution", "band_edges",
+    "band_rms", "compare_bands", "compare_distributions", "tvv_distribution",
 ]

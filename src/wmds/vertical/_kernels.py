@@ -6,7 +6,7 @@ import numpy as np
 from numba import njit
 
 # parameter array layout (VerticalParams.as_array)
-_M, _JX, _JY, _C1, _C2, _RHO, _D, _FS, _DS, _X0, _Y0 = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 12
+_M, _JX, _JY, _C1, _C2, _RHO, _D, _FS, _DS, _X0, _Y0, _LOSS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 15
 
 
 @njit(cache=True)
@@ -16,10 +16,11 @@ def tyre_force(p, delta, delta_dot):
     c1 = p[_C1]
     c2 = p[_C2]
     d_tot = ds + delta
-    if d_tot < 0.0:  # above the unloaded tyre: no contact (F(delta) is only defined for d >= 0)
+    loss = p[_LOSS] != 0.0
+    if loss and d_tot < 0.0:  # above the unloaded tyre: no contact (F(delta) is only defined for d >= 0)
         return 0.0
     f = p[_FS] + p[_RHO] * (c1 * d_tot * d_tot + c2 * d_tot - (c1 * ds * ds + c2 * ds)) + p[_D] * delta_dot
-    return f if f > 0.0 else 0.0
+    return f if (f > 0.0 or not loss) else 0.0
 
 
 @njit(cache=True)

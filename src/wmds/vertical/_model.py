@@ -25,7 +25,7 @@ with k = rho F'(delta_s) the rolling stiffness per tyre.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -53,6 +53,10 @@ class VerticalParams:
     head_position_m : tuple of 3 float, m
         Driver's head relative to the CoG in P.
     g : float, m/s^2
+    contact_loss : bool
+        True (default): a tyre cannot pull, F_i >= 0, and leaves the floor when its total
+        deflection would be negative. False: the force law holds for any deflection (with
+        ``c1 = 0`` the model is then exactly linear; see :meth:`linearised`).
     """
 
     mass_kg: float
@@ -65,6 +69,7 @@ class VerticalParams:
     damping_nspm: float
     head_position_m: tuple[float, float, float] = (0.0, 0.0, 1.0)
     g: float = G
+    contact_loss: bool = True
 
     @classmethod
     def from_design(cls, design: Design) -> VerticalParams:
@@ -107,12 +112,20 @@ class VerticalParams:
         """Linearised rolling stiffness per tyre k = rho (2 c1 delta_s + c2), N/m."""
         return self.rolling_factor * (2.0 * self.c1_npm2 * self.static_deflection_m + self.c2_npm)
 
+    def linearised(self) -> VerticalParams:
+        """The linear tyre: the static characteristic replaced by its tangent at the static load
+        (``c1 = 0``, ``c2 = 2 c1 delta_s + c2``), contact never lost. Same static deflection,
+        rolling stiffness, damping and modes; its response is exactly proportional to the floor."""
+        k_static = 2.0 * self.c1_npm2 * self.static_deflection_m + self.c2_npm
+        return replace(self, c1_npm2=0.0, c2_npm=k_static, contact_loss=False)
+
     def as_array(self) -> NDArray[np.float64]:
-        """Flat parameter array of the kernel: m, Jx, Jy, c1, c2, rho, d, F_s, delta_s, x1..3, y1..3."""
+        """Flat parameter array of the kernel: m, Jx, Jy, c1, c2, rho, d, F_s, delta_s, x1..3, y1..3,
+        contact-loss flag (1.0 or 0.0)."""
         w = np.asarray(self.wheel_positions_m, float)
         return np.array([self.mass_kg, self.inertia_roll_kgm2, self.inertia_pitch_kgm2, self.c1_npm2,
                          self.c2_npm, self.rolling_factor, self.damping_nspm, self.static_load_n,
-                         self.static_deflection_m, *w[:, 0], *w[:, 1]])
+                         self.static_deflection_m, *w[:, 0], *w[:, 1], float(self.contact_loss)])
 
 
 def _static_deflection(c1: float, c2: float, load: float) -> float:

@@ -23,7 +23,8 @@ class VerticalResult(Signals):
     """Body motion (from static equilibrium), tyre forces and the accelerations at the head.
 
     Channels: :data:`CHANNELS` plus ``head_a_x_mps2``, ``head_a_y_mps2``, ``head_a_z_mps2``
-    (see :func:`head_acceleration`). ``contact_lost`` counts samples with a tyre force of zero.
+    (see :func:`head_acceleration`). ``contact_lost`` counts samples with a tyre force of zero (or
+    below, for a tyre without contact loss).
     """
 
     contact_lost: int = 0
@@ -68,8 +69,23 @@ class VerticalModel:
         return rows
 
 
+def floor_state(params: VerticalParams, h0: ArrayLike, h_dot0: ArrayLike | None = None) -> NDArray[np.float64]:
+    """State (z, theta, phi and rates) in which the body rests on the floor plane through the three
+    contact points ``h0`` (m) and moves with it (``h_dot0``, m/s): no additional tyre deflection.
+
+    Starting a run there avoids the start-up transient of a body released at z = 0 above a floor
+    that is not at its mean height under the wheels.
+    """
+    w = np.asarray(params.wheel_positions_m, float)
+    t = np.column_stack([np.ones(3), -w[:, 0], w[:, 1]])  # z_i = z - x_i theta + y_i phi
+    h0 = np.asarray(h0, float).reshape(3)
+    hd0 = np.zeros(3) if h_dot0 is None else np.asarray(h_dot0, float).reshape(3)
+    return np.concatenate([np.linalg.solve(t, h0), np.linalg.solve(t, hd0)])
+
+
 def simulate_vertical(params: VerticalParams, t_s: ArrayLike, h: ArrayLike,
-                      h_dot: ArrayLike | None = None) -> VerticalResult:
+                      h_dot: ArrayLike | None = None, *,
+                      initial_state: ArrayLike | None = None) -> VerticalResult:
     """Simulate the nonlinear tyre-sprung model over floor heights under the three wheels.
 
     Parameters
@@ -82,6 +98,9 @@ def simulate_vertical(params: VerticalParams, t_s: ArrayLike, h: ArrayLike,
     h_dot : ndarray (n, 3), m/s, optional
         Its rate; default a central difference of ``h``. Pass the exact rate when you have it
         (e.g. ``wmds.surface.wheel_track_heights``).
+    initial_state : array_like (6,), optional
+        z (m), theta, phi (rad) and their rates at ``t_s[0]``; default static equilibrium on the
+        mean floor (zeros). :func:`floor_state` rests the body on the floor under the wheels.
 
     Returns
     -------
@@ -93,7 +112,10 @@ def simulate_vertical(params: VerticalParams, t_s: ArrayLike, h: ArrayLike,
     h = check_heights(h)
     if h.shape[0] != t.size:
         raise ParameterError(f"h has {h.shape[0]} rows but t_s has {t.size} samples")
-    rows = VerticalModel(params, float(t[1] - t[0])).step(h, h_dot)
+    model = VerticalModel(params, float(t[1] - t[0]))
+    if initial_state is not None:
+        model.reset(initial_state)
+    rows = model.step(h, h_dot)
     ch = {name: rows[:, j] for j, name in enumerate(CHANNELS)}
     head = head_acceleration(params, ch["z_acc_mps2"], ch["pitch_acc_radps2"], ch["roll_acc_radps2"],
                              ch["pitch_rad"], ch["roll_rad"])

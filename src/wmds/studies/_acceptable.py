@@ -1,0 +1,678 @@
+"""The acceptable driving surface (05-vertical.md): the roughest floor whose road-induced vibration
+the driver does not perceive, for a design, a scenario and a motion scaling factor.
+
+Method, per floor seed:
+
+1. the horizontal chain (:func:`~wmds.studies.horizontal_run`) gives the platform trajectory;
+2. a 2-D floor with unit roughness coefficient (``Phi_h(1 rad/m) = 1 m^3``, shape fixed by the
+   seed) is sampled under the three wheels along it; a floor with roughness ``Phi`` is the same
+   field scaled by ``sqrt(Phi)``;
+3. the tyre-sprung vertical model is simulated and ``a_v(t)``, the 1-s running total vibration
+   value at the driver's head (z with Wk; pitch and roll with We and the factors 0.40, 0.63), is
+   compared with the perception threshold (0.015 m/s^2): the acceptable roughness is the largest
+   ``Phi`` for which the share of time with ``a_v > threshold`` is at most the allowed exceedance.
+   For the linear tyre ``a_v`` scales with ``sqrt(Phi)`` and one simulation gives the answer
+   exactly; for the nonlinear solid tyre the criterion is bracketed and bisected in ``log Phi``
+   (regula falsi in log-log with the Illinois safeguard, always keeping a bracket);
+4. seeds give the median and range; the roughness is converted to the mean depth gauge over
+   4 m (:func:`wmds.surface.depth_gauge_relation`) and the ISO 8608 class.
+
+On the acceptable floor: indirect disturbances (tyre-load variations turned into longitudinal
+force variations by an isolated wheel at constant drive torque, for reference accelerations
+1-7 m/s^2, as Weber ratios) and static horizontal-dynamic disturbances (the tilt of the platform
+on its deflected tyres under a sustained acceleration adds a gravity component to the felt
+acceleration: magnitude and direction error).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from wmds._errors import ParameterError
+from wmds._io import atomic_write_text, json_default
+from wmds.design import G, Design
+from wmds.perception import direction_deviation, evaluate_vibration, weber_ratio
+from wmds.platform import PlatformParams
+from wmds.platform._control import quasi_static_wheel_loads
+from wmds.platform._dynamics import EMRAX228_ROTOR_INERTIA_KGM2
+from wmds.surface import DEFAULT_PATH_SPACING_M, SurfaceField, iso8608_class, path_track_heights
+from wmds.surface._field import DEFAULT_OMEGA_MAX_RAD_M
+from wmds.tyre import MagicFormula, constant_torque_response
+from wmds.vertical import VerticalParams, floor_state, simulate_vertical
+
+Progress = Callable[[str, float], None]
+"""``progress(description, fraction_done)`` with fraction_done in [0, 1] of the current task."""
+
+ASPHALT_DEPTH_GAUGE_M = 0.002
+"""What road asphalt achieves: about 2 mm depth gauge over 4 m (05-vertical.md)."""
+
+
+@dataclass(frozen=True)
+class AcceptableSurfaceParams:
+    """Settings of the acceptable-surface search; all **[chosen]** unless noted.
+
+    Attributes
+    ----------
+    tire : {"solid", "linear"}
+        "solid": the nonlinear solid-tyre characteristic with loss of contact (the theses);
+        "linear": its tangent at the static load without contact loss (exact in one run).
+    waviness : float
+        w of the floor [chosen 2, most floors].
+    omega_min_rad_m, omega_max_rad_m : float, rad/m
+        Band of the floor. [chosen] 2 pi / 20 m: longer waves pass under a platform below
+        5 m/s at under 0.25 Hz, below the Wk band (band limit 0.4 Hz), and only tilt it slowly;
+        leaving them out saves surface evaluations. Upper: the surface default 2 pi / 0.02 m.
+    spacing_m : float, m
+        Arc-length step of the floor sampling (:func:`wmds.surface.path_track_heights`).
+    rtol : float
+        The bisection stops when the bracket hi / lo < 1 + rtol [chosen 0.01: 1 % in Phi,
+        0.5 % in depth gauge, far inside the spread over seeds].
+    max_evaluations : int
+        Bound on the nonlinear simulations of one search.
+    record_every : int
+        Platform steps per recorded sample of the horizontal run (the pose is interpolated back
+        to every step with a cubic spline) [chosen 10, i.e. 100 Hz at 1 kHz].
+    tau_s : float, s
+        Integration time of the running total vibration value (1 s, the theses).
+    disturbance_accelerations_mps2 : tuple of float, m/s^2
+        Reference accelerations of the indirect and static disturbances (1 ... 7, the thesis).
+    disturbance_speed_mps : float, m/s
+        Rolling speed of the isolated wheel [chosen 1.0, about the mean platform speed of the
+        urban drive at s = 0.7].
+    disturbance_minutes : float, min
+        Length of the record of tyre loads used for the indirect disturbances [chosen 5].
+    static_directions : int
+        Directions of the sustained acceleration checked for the static disturbances [chosen 72,
+        every 5 deg].
+    """
+
+    tire: str = "solid"
+    waviness: float = 2.0
+    omega_min_rad_m: float = 2.0 * math.pi / 20.0
+    omega_max_rad_m: float = DEFAULT_OMEGA_MAX_RAD_M
+    spacing_m: float = DEFAULT_PATH_SPACING_M
+    rtol: float = 0.01
+    max_evaluations: int = 40
+    record_every: int = 10
+    tau_s: float = 1.0
+    disturbance_accelerations_mps2: tuple[float, ...] = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0)
+    disturbance_speed_mps: float = 1.0
+    disturbance_minutes: float = 5.0
+    static_directions: int = 72
+
+    def __post_init__(self) -> None:
+        if self.tire not in ("solid", "linear"):
+            raise ParameterError(f"tire {self.tire!r}: use 'solid' (nonlinear) or 'linear'")
+        for name in ("waviness", "omega_min_rad_m", "omega_max_rad_m", "spacing_m", "rtol", "tau_s",
+                     "disturbance_speed_mps", "disturbance_minutes"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0.0):
+                raise ParameterError(f"AcceptableSurfaceParams.{name} = {v!r}: must be positive")
+        if self.omega_min_rad_m >= self.omega_max_rad_m:
+            raise ParameterError("omega_min_rad_m must be below omega_max_rad_m")
+        if self.max_evaluations < 3 or self.record_every < 1 or self.static_directions < 1:
+            raise ParameterError("max_evaluations >= 3, record_every >= 1 and static_directions >= 1 are required")
+        if not self.disturbance_accelerations_mps2 or min(self.disturbance_accelerations_mps2) <= 0.0:
+            raise ParameterError("disturbance_accelerations_mps2 must be positive accelerations")
+
+
+def _check_exceedance(e: float) -> float:
+    if not (math.isfinite(e) and 0.0 <= e < 1.0):
+        raise ParameterError(f"exceedance {e!r}: the allowed share of time above the threshold must be in [0, 1)")
+    return float(e)
+
+
+def vertical_params(design: Design, tire: str = "solid") -> VerticalParams:
+    """The tyre-sprung model of a design, nonlinear ("solid") or linearised ("linear")."""
+    vp = VerticalParams.from_design(design)
+    return vp.linearised() if tire == "linear" else vp
+
+
+# --------------------------------------------------------------------------------------------
+# excitation along a trajectory and a_v(t)
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class FloorExcitation:
+    """Floor heights under the wheels along a trajectory for the unit roughness coefficient.
+
+    ``h_m`` and ``h_dot_mps`` (n, 3) are for ``Phi = 1 m^3``; multiply by ``sqrt(Phi)``.
+    """
+
+    t_s: np.ndarray
+    h_m: np.ndarray
+    h_dot_mps: np.ndarray
+    seed: int
+
+
+def floor_excitation(design: Design, t_s: np.ndarray, pose_t_s: np.ndarray, x_m: np.ndarray, y_m: np.ndarray,
+                     psi_rad: np.ndarray, *, seed: int, params: AcceptableSurfaceParams | None = None,
+                     progress: Progress | None = None) -> FloorExcitation:
+    """Sample the unit-roughness floor of ``seed`` under the wheels of ``design``.
+
+    The pose (E) recorded at ``pose_t_s`` is interpolated to ``t_s`` (cubic spline; yaw unwrapped).
+    """
+    p = params or AcceptableSurfaceParams()
+    t = np.asarray(t_s, float)
+    tp = np.asarray(pose_t_s, float)
+    if tp.size >= 2 and (tp.size != t.size or np.any(tp != t)):
+        pose = [CubicSpline(tp, a)(t) for a in (x_m, y_m, np.unwrap(psi_rad))]
+    else:
+        pose = [np.asarray(a, float) for a in (x_m, y_m, psi_rad)]
+    field = SurfaceField(1.0, p.waviness, seed=seed, omega_min=p.omega_min_rad_m, omega_max=p.omega_max_rad_m)
+    cb = None if progress is None else (lambda done, total: progress("floor under the wheels", done / total))
+    h, hd = path_track_heights(field, t, *pose, design.platform.wheel_positions_m(), spacing_m=p.spacing_m,
+                               progress=cb)
+    return FloorExcitation(t, h, hd, seed)
+
+
+def head_vibration(vp: VerticalParams, exc: FloorExcitation, roughness_m3: float, *, tau_s: float = 1.0,
+                   keep_forces: bool = False):
+    """Simulate the vertical model on the floor of roughness ``roughness_m3``.
+
+    Returns ``(a_v, forces)``: the running total vibration value at the head (m/s^2, per sample)
+    and, if ``keep_forces``, the tyre forces (n, 3) in N.
+    """
+    k = math.sqrt(roughness_m3)
+    h, hd = exc.h_m * k, exc.h_dot_mps * k
+    res = simulate_vertical(vp, exc.t_s, h, hd, initial_state=floor_state(vp, h[0], hd[0]))
+    ev = evaluate_vibration(exc.t_s, {"z": res["head_a_z_mps2"], "pitch": res["pitch_acc_radps2"],
+                                      "roll": res["roll_acc_radps2"]}, tau_s=tau_s)
+    forces = np.column_stack([res[f"f{i}_n"] for i in (1, 2, 3)]) if keep_forces else None
+    return np.asarray(ev.running_total_vibration_value_mps2), forces
+
+
+def exceedance_level(a_v: np.ndarray, exceedance: float) -> float:
+    """The level L with share(a_v > L) <= exceedance that is smallest: the (k+1)-th largest sample,
+    k = floor(exceedance n). The criterion holds at a floor iff L <= threshold."""
+    a = np.asarray(a_v, float)
+    k = min(int(math.floor(exceedance * a.size + 1e-9)), a.size - 1)
+    return float(np.partition(a, a.size - 1 - k)[a.size - 1 - k])
+
+
+# --------------------------------------------------------------------------------------------
+# the search
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Acceptable roughness of one floor seed and exceedance.
+
+    Attributes
+    ----------
+    roughness_coefficient_m3 : float, m^3
+        Largest roughness found at which the criterion holds (lower end of the final bracket).
+    upper_m3 : float, m^3
+        Smallest roughness found at which it fails (upper end); equal for the exact linear case.
+    exceedance : float
+        Allowed share of time above the threshold.
+    exceedance_share : float
+        Share of time with a_v above the threshold at ``roughness_coefficient_m3``.
+    evaluations : int
+        Simulations used (1 for the linear tyre).
+    """
+
+    roughness_coefficient_m3: float
+    upper_m3: float
+    exceedance: float
+    exceedance_share: float
+    evaluations: int
+
+
+def search_roughness(level: Callable[[float], dict[float, float]], exceedances: Sequence[float], threshold: float,
+                     *, linear: bool, rtol: float = 0.01, max_evaluations: int = 40) -> dict[float, SearchResult]:
+    """Largest roughness with ``level(Phi)[e] <= threshold`` for each exceedance ``e``.
+
+    ``level(Phi)`` returns the exceedance level (:func:`exceedance_level`) of ``a_v`` at roughness
+    Phi for every exceedance; calls are memoised and shared between the exceedances. The first
+    call is at 1 cm^3. Linear: ``Phi* = Phi_1 (threshold / L(Phi_1))^2`` from that one call.
+    Otherwise bracket from there (factor 1.5 steps) and narrow by regula falsi in
+    (log Phi, log L) with the Illinois modification, ending with plain bisection, until
+    hi / lo < 1 + rtol; the lower end (where the criterion holds) is returned.
+    ``exceedance_share`` of the results is left NaN for the caller to fill.
+    """
+    memo: dict[float, dict[float, float]] = {}
+
+    def lev(phi: float) -> dict[float, float]:
+        if phi not in memo:
+            if len(memo) >= max_evaluations:
+                raise ParameterError(f"the acceptable-surface search did not converge in {max_evaluations} simulations")
+            memo[phi] = level(phi)
+        return memo[phi]
+
+    phi1 = 1e-6
+    out: dict[float, SearchResult] = {}
+    base = lev(phi1)
+    for e in exceedances:
+        l1 = base[e]
+        if not l1 > 0.0:
+            raise ParameterError("the floor causes no vibration at the head (a_v = 0): no finite limit")
+        est = phi1 * (threshold / l1) ** 2
+        if linear:
+            est *= 1.0 - 1e-9  # the level lands on the threshold: keep it from rounding above
+            out[e] = SearchResult(est, est, e, float("nan"), 1)
+            continue
+        n0 = len(memo)
+        g = lambda phi: math.log(lev(phi)[e] / threshold)  # noqa: E731 - <= 0 where the criterion holds
+        lo = hi = None
+        phi = est
+        gv = g(phi)
+        if gv <= 0.0:
+            lo, glo = phi, gv
+            while hi is None:
+                phi *= 1.5
+                gv = g(phi)
+                if gv <= 0.0:
+                    lo, glo = phi, gv
+                else:
+                    hi, ghi = phi, gv
+        else:
+            hi, ghi = phi, gv
+            while lo is None:
+                phi /= 1.5
+                gv = g(phi)
+                if gv > 0.0:
+                    hi, ghi = phi, gv
+                else:
+                    lo, glo = phi, gv
+        side = 0
+        while hi / lo > 1.0 + rtol:
+            a, b = math.log(lo), math.log(hi)
+            x = b - ghi * (b - a) / (ghi - glo) if ghi != glo else 0.5 * (a + b)
+            x = min(max(x, a + 0.02 * (b - a)), b - 0.02 * (b - a))
+            if hi / lo < (1.0 + rtol) ** 4:  # near the end: plain bisection closes the bracket
+                x = 0.5 * (a + b)
+            phi = math.exp(x)
+            gv = g(phi)
+            if gv <= 0.0:
+                lo, glo = phi, gv
+                if side == -1:
+                    ghi *= 0.5
+                side = -1
+            else:
+                hi, ghi = phi, gv
+                if side == 1:
+                    glo *= 0.5
+                side = 1
+        out[e] = SearchResult(lo, hi, e, float("nan"), 1 + len(memo) - n0)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# disturbances on the acceptable floor
+# --------------------------------------------------------------------------------------------
+
+
+def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, directions: int = 72,
+                        tire: str = "solid") -> dict:
+    """Tilt of the platform on its tyres under sustained horizontal acceleration, and its effect.
+
+    For an acceleration a in direction beta (P) the quasi-static wheel loads
+    (:func:`wmds.platform.quasi_static_wheel_loads`) deflect the tyres by Delta_i from
+    F_s + rho [F(delta_s + Delta_i) - F(delta_s)] = F_i; the body plane through the deflected
+    contact points has pitch theta and roll phi (z_i = z - x_i theta + y_i phi = -Delta_i), and
+    the specific force felt in the tilted body is (a_x - g theta, a_y + g phi) (small angles).
+
+    Returns maxima over the directions per acceleration and overall: ``tilt_deg_max``,
+    ``direction_deviation_deg_max``, ``weber_ratio_max`` and ``by_acceleration``; wheels that would
+    lift off are reported under ``lift_off`` (no tilt computed there).
+    """
+    vp = vertical_params(design, tire)
+    w = np.asarray(vp.wheel_positions_m, float)
+    t_map = np.column_stack([np.ones(3), -w[:, 0], w[:, 1]])
+    beta = np.arange(directions) * 2.0 * math.pi / directions
+    th = design.perception
+    ds, fs = vp.static_deflection_m, vp.static_load_n
+    f_static = vp.c1_npm2 * ds * ds + vp.c2_npm * ds
+    rows = []
+    lift = []
+    for a in accelerations_mps2:
+        ax, ay = a * np.cos(beta), a * np.sin(beta)
+        loads = quasi_static_wheel_loads(w, vp.mass_kg, design.platform.cog_height_m, ax, ay, g=vp.g)
+        target = f_static + (loads - fs) / vp.rolling_factor  # F(delta_s + Delta) in the static law
+        if vp.c1_npm2 > 0.0:
+            d_tot = (-vp.c2_npm + np.sqrt(np.maximum(vp.c2_npm ** 2 + 4.0 * vp.c1_npm2 * target, 0.0))) / (2.0 * vp.c1_npm2)
+        else:
+            d_tot = target / vp.c2_npm
+        ok = (loads > 0.0).all(axis=1) & (target > 0.0).all(axis=1)
+        if not ok.all():
+            lift.append(float(a))
+        delta = d_tot - ds
+        z_th_ph = np.linalg.solve(t_map, -delta.T).T  # (z, theta, phi) per direction
+        theta, phi = z_th_ph[:, 1], z_th_ph[:, 2]
+        felt = np.column_stack([ax - vp.g * theta, ay + vp.g * phi])
+        demand = np.column_stack([ax, ay])
+        tilt = np.degrees(np.hypot(theta, phi))[ok]
+        dev = np.degrees(direction_deviation(felt, demand))[ok]
+        wr = np.asarray(weber_ratio(felt, demand, weber_coefficient=th.weber_coefficient,
+                                    absolute_threshold_mps2=th.translational_acceleration_mps2, vectors=True))[ok]
+        if tilt.size:
+            rows.append({"acceleration_mps2": float(a), "tilt_deg_max": float(tilt.max()),
+                         "direction_deviation_deg_max": float(dev.max()), "weber_ratio_max": float(wr.max())})
+    if not rows:
+        raise ParameterError("every checked acceleration lifts a wheel off: no static disturbance to evaluate")
+    return {
+        "tilt_deg_max": max(r["tilt_deg_max"] for r in rows),
+        "direction_deviation_deg_max": max(r["direction_deviation_deg_max"] for r in rows),
+        "weber_ratio_max": max(r["weber_ratio_max"] for r in rows),
+        "direction_jnd_deg": math.degrees(th.direction_jnd_rad),
+        "by_acceleration": rows,
+        "lift_off_mps2": lift,
+    }
+
+
+def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, accelerations_mps2: Sequence[float],
+                          *, speed_mps: float = 1.0, tyre: MagicFormula | None = None,
+                          wheel_inertia_kgm2: float | None = None) -> dict:
+    """Weber ratios of the longitudinal acceleration when the floor makes the tyre loads vary.
+
+    Each wheel unit is an isolated wheel (:func:`wmds.tyre.constant_torque_response`) held at
+    the constant drive torque that gives the platform the reference acceleration a_ref on the
+    mean load (T = m a_ref Re / 3 per unit), loaded with its simulated tyre force F_i(t). The
+    felt acceleration is sum F_x,i(t) / m; its Weber ratio against a_ref (perception thresholds
+    of the design) is taken at every sample.
+
+    Returns ``weber_ratio_max``, ``weber_ratio_q95_max`` and per acceleration the 50 % / 95 %
+    quantiles and maximum; accelerations beyond the tyres' static friction are skipped.
+    """
+    tyre = tyre or MagicFormula.morpheus_solid()
+    pl, wu = design.platform, design.wheel_unit
+    nw = wu.tyre.wheels_per_unit
+    jw = wheel_inertia_kgm2
+    if jw is None:
+        jw = PlatformParams().wheel_inertia_kgm2 or EMRAX228_ROTOR_INERTIA_KGM2 * wu.drive.gear_ratio ** 2 + 0.15
+    fz = np.asarray(forces_n, float)
+    th = design.perception
+    fs = pl.mass_kg * G / 3.0
+    re = float(tyre.forces(fs / nw, 0.0, 0.0, 0.0, speed_mps).Re)
+    rows = []
+    for a in accelerations_mps2:
+        fx_unit = pl.mass_kg * a / 3.0
+        if fx_unit >= 0.95 * wu.tyre.peak_friction * fs:
+            continue
+        torque = fx_unit / nw * re
+        total = np.zeros(fz.shape[0])
+        for i in range(3):
+            total += nw * constant_torque_response(tyre, dt_s, fz[:, i] / nw, torque, speed_mps,
+                                                   wheel_inertia_kgm2=jw / nw)
+        felt = total / pl.mass_kg
+        wr = np.asarray(weber_ratio(felt, a, weber_coefficient=th.weber_coefficient,
+                                    absolute_threshold_mps2=th.translational_acceleration_mps2))
+        rows.append({"acceleration_mps2": float(a), "weber_ratio_q50": float(np.quantile(wr, 0.5)),
+                     "weber_ratio_q95": float(np.quantile(wr, 0.95)), "weber_ratio_max": float(wr.max())})
+    if not rows:
+        raise ParameterError("every reference acceleration is beyond the tyres' friction")
+    return {
+        "weber_ratio_max": max(r["weber_ratio_max"] for r in rows),
+        "weber_ratio_q95_max": max(r["weber_ratio_q95"] for r in rows),
+        "speed_mps": speed_mps,
+        "by_acceleration": rows,
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# the study: one point and the grid
+# --------------------------------------------------------------------------------------------
+
+
+def _trajectory(design: Design, motion, scale: float, params: AcceptableSurfaceParams):
+    from wmds.studies._horizontal import horizontal_run
+
+    hr = horizontal_run(design, motion, scale=scale, record_every=params.record_every)
+    ch = hr.platform.channels
+    return hr, (hr.platform.t_s, ch["x_m"], ch["y_m"], ch["psi_rad"])
+
+
+def _seed_point(design: Design, vp: VerticalParams, motion, pose, seed: int, exceedances: Sequence[float],
+                params: AcceptableSurfaceParams, progress: Progress | None) -> dict:
+    """Acceptable roughness on floor ``seed`` for every exceedance (JSON-ready dict)."""
+    t0 = time.perf_counter()
+    exc = floor_excitation(design, motion.t_s, *pose, seed=seed, params=params, progress=progress)
+    threshold = design.perception.vibration_total_mps2
+    linear = params.tire == "linear"
+    stats: dict[float, tuple[float, float]] = {}
+    base: dict[str, object] = {}
+
+    def level(phi: float) -> dict[float, float]:
+        if progress is not None:
+            progress(f"seed {seed}: vertical simulation at {phi * 1e6:.3g} cm^3", 0.0)
+        a_v, _ = head_vibration(vp, exc, phi, tau_s=params.tau_s)
+        stats[phi] = (float(a_v.max()), float(np.mean(a_v > threshold)))
+        if linear:
+            base["a_v"], base["phi"] = a_v, phi
+        return {e: exceedance_level(a_v, e) for e in exceedances}
+
+    found = search_roughness(level, exceedances, threshold, linear=linear, rtol=params.rtol,
+                             max_evaluations=params.max_evaluations)
+    per_e = {}
+    for e, r in found.items():
+        phi = r.roughness_coefficient_m3
+        if linear:  # exact: a_v scales with sqrt(Phi)
+            a_v = base["a_v"] * math.sqrt(phi / base["phi"])
+            a_max, share = float(a_v.max()), float(np.mean(a_v > threshold))
+        else:
+            a_max, share = stats[phi]
+        per_e[f"{e:g}"] = {"roughness_coefficient_m3": phi, "upper_m3": r.upper_m3, "exceedance_share": share,
+                           "evaluations": r.evaluations, "a_v_max_mps2": a_max}
+    return {"seed": seed, "by_exceedance": per_e, "elapsed_s": time.perf_counter() - t0}
+
+
+@functools.lru_cache(maxsize=4)
+def _relation(waviness: float):
+    from wmds.surface import depth_gauge_relation
+
+    return depth_gauge_relation(waviness=waviness)
+
+
+def _summarise(points: list[dict], exceedance: float, relation) -> dict:
+    key = f"{exceedance:g}"
+    phis = np.array([p["by_exceedance"][key]["roughness_coefficient_m3"] for p in points])
+    shares = np.array([p["by_exceedance"][key]["exceedance_share"] for p in points])
+    med = float(np.median(phis))
+    return {
+        "exceedance": exceedance,
+        "roughness_coefficient_m3": med,
+        "roughness_coefficient_m3_range": [float(phis.min()), float(phis.max())],
+        "roughness_coefficient_m3_per_seed": phis.tolist(),
+        "depth_gauge_4m_m": float(relation.depth_gauge(med)),
+        "iso8608_class": iso8608_class(med, relation.waviness),
+        "exceedance_share": float(np.median(shares)),
+    }
+
+
+def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float | Sequence[float] = 0.0,
+                       minutes: float = 60.0, seeds: int = 3, scenario_seed: int = 0, floor_seed0: int = 1,
+                       motion=None, horizontal=None, params: AcceptableSurfaceParams | None = None,
+                       disturbances: bool = True, progress: Progress | None = None) -> dict:
+    """The acceptable driving surface of a design at a scaling factor (05-vertical.md).
+
+    Parameters
+    ----------
+    design : Design
+    scale : float
+        Motion scaling factor of the ideal MCA.
+    exceedance : float or sequence of float
+        Allowed share of scenario time with a_v above the threshold (0, 0.1, 0.5 in the thesis).
+    minutes : float, min
+        Length of the urban parcours (ignored with ``motion``).
+    seeds : int
+        Floor realisations (seeds ``floor_seed0 ...``); the result is their median.
+    scenario_seed : int
+        Seed of the urban parcours.
+    motion : wmds.scenario.VehicleMotion, optional
+        A user scenario at a uniform step (1 kHz recommended) instead of the parcours.
+    horizontal : HorizontalRun, optional
+        The horizontal chain already run on ``motion`` (then ``motion`` is required and
+        ``scale`` is taken from it).
+    params : AcceptableSurfaceParams, optional
+    disturbances : bool
+        Also evaluate the indirect and static disturbances on the (first exceedance's) floor.
+    progress : callable(description, fraction), optional
+
+    Returns
+    -------
+    dict
+        JSON-ready. For the first exceedance at top level: ``roughness_coefficient_m3`` (median
+        over seeds), ``roughness_coefficient_m3_range``, ``depth_gauge_4m_m``, ``iso8608_class``,
+        ``exceedance_share``, ``weber_ratio_max``, ``tilt_deg_max``, ``direction_deviation_deg_max``;
+        ``by_exceedance`` for all; ``asphalt`` (what 2 mm depth gauge means), ``seeds`` (per-seed
+        details), ``elapsed_s``.
+    """
+    from wmds.scenario import urban_parcours
+
+    p = params or AcceptableSurfaceParams()
+    exceedances = [_check_exceedance(e) for e in (exceedance if isinstance(exceedance, Sequence) else [exceedance])]
+    if not exceedances:
+        raise ParameterError("give at least one exceedance")
+    if not (isinstance(seeds, int) and 1 <= seeds <= 1000):
+        raise ParameterError(f"seeds {seeds!r}: give 1 ... 1000 floor realisations")
+    if not (0.0 < scale <= 2.0):
+        raise ParameterError(f"scale {scale!r}: must be in (0, 2]")
+    t_start = time.perf_counter()
+    if horizontal is not None:
+        if motion is None:
+            raise ParameterError("pass the motion that the horizontal run was made with")
+        hr = horizontal
+        scale = float(hr.summary["scale"])
+        pose = (hr.platform.t_s, hr.platform["x_m"], hr.platform["y_m"], hr.platform["psi_rad"])
+    else:
+        if motion is None:
+            if not (0.0 < minutes <= 600.0):
+                raise ParameterError(f"minutes {minutes!r}: must be in (0, 600]")
+            motion = urban_parcours(minutes, seed=scenario_seed)
+        if progress is not None:
+            progress("horizontal chain (trajectory)", 0.0)
+        hr, pose = _trajectory(design, motion, scale, p)
+    vp = vertical_params(design, p.tire)
+    points = []
+    for j in range(seeds):
+        points.append(_seed_point(design, vp, motion, pose, floor_seed0 + j, exceedances, p, progress))
+        if progress is not None:
+            progress(f"seed {floor_seed0 + j} done", 1.0)
+    relation = _relation(p.waviness)
+    by_e = [_summarise(points, e, relation) for e in exceedances]
+    out = dict(by_e[0])
+    out.update({
+        "design": design.name,
+        "tire": p.tire,
+        "scale": scale,
+        "minutes": float(motion.t_s[-1] - motion.t_s[0]) / 60.0,
+        "seeds": points,
+        "threshold_mps2": design.perception.vibration_total_mps2,
+        "by_exceedance": by_e,
+        "asphalt": {"depth_gauge_4m_m": ASPHALT_DEPTH_GAUGE_M,
+                    "roughness_coefficient_m3": float(relation.roughness(ASPHALT_DEPTH_GAUGE_M)),
+                    "acceptable": bool(relation.roughness(ASPHALT_DEPTH_GAUGE_M) <= out["roughness_coefficient_m3"])},
+        "horizontal": {k: hr.summary[k] for k in ("tracking_rms_mps2", "max_speed_mps", "max_distance_from_origin_m")},
+    })
+    if disturbances:
+        if progress is not None:
+            progress("disturbances on the acceptable floor", 0.0)
+        dist = disturbances_on_floor(design, vp, motion, pose, out["roughness_coefficient_m3"], seed=floor_seed0,
+                                     params=p)
+        out.update({"weber_ratio_max": dist["indirect"]["weber_ratio_max"],
+                    "tilt_deg_max": dist["static"]["tilt_deg_max"],
+                    "direction_deviation_deg_max": dist["static"]["direction_deviation_deg_max"],
+                    "disturbances": dist})
+    out["elapsed_s"] = time.perf_counter() - t_start
+    return out
+
+
+def disturbances_on_floor(design: Design, vp: VerticalParams, motion, pose, roughness_m3: float, *, seed: int,
+                          params: AcceptableSurfaceParams) -> dict:
+    """Indirect (floor-induced load variations) and static (tilt) disturbances on a floor."""
+    dt = float(motion.t_s[1] - motion.t_s[0])
+    n = min(motion.t_s.size, max(2, int(round(params.disturbance_minutes * 60.0 / dt))))
+    tp = pose[0]
+    m = max(2, int(np.searchsorted(tp, motion.t_s[n - 1])) + 2)
+    short_pose = tuple(a[:m] for a in pose)
+    exc = floor_excitation(design, motion.t_s[:n], *short_pose, seed=seed, params=params)
+    _, forces = head_vibration(vp, exc, roughness_m3, tau_s=params.tau_s, keep_forces=True)
+    return {
+        "indirect": indirect_disturbances(design, dt, forces, params.disturbance_accelerations_mps2,
+                                          speed_mps=params.disturbance_speed_mps),
+        "static": static_disturbances(design, params.disturbance_accelerations_mps2,
+                                      directions=params.static_directions, tire=params.tire),
+        "roughness_coefficient_m3": roughness_m3,
+        "record_s": float(motion.t_s[n - 1] - motion.t_s[0]),
+    }
+
+
+def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0),
+                            exceedances: Sequence[float] = (0.0, 0.1, 0.5), minutes: float = 60.0,
+                            seeds: int = 3, scenario_seed: int = 0, floor_seed0: int = 1,
+                            params: AcceptableSurfaceParams | None = None, out_dir: str | Path | None = None,
+                            progress: Progress | None = None) -> dict:
+    """Acceptable roughness against scaling factor, one curve per exceedance.
+
+    With ``out_dir`` every finished (scale, seed) point is written at once (atomically) to
+    ``out_dir/points/``; a rerun with the same settings reuses them, so an interrupted grid
+    keeps what it finished. Returns ``rows`` (scale, exceedance, median, range, depth gauge,
+    class) and ``points_reused``.
+    """
+    from wmds.scenario import urban_parcours
+
+    p = params or AcceptableSurfaceParams()
+    es = [_check_exceedance(e) for e in exceedances]
+    scs = [float(s) for s in scales]
+    if not scs or not es:
+        raise ParameterError("give at least one scale and one exceedance")
+    for s in scs:
+        if not (0.0 < s <= 2.0):
+            raise ParameterError(f"scale {s!r}: must be in (0, 2]")
+    if not (0.0 < minutes <= 600.0):
+        raise ParameterError(f"minutes {minutes!r}: must be in (0, 600]")
+    folder = None
+    if out_dir is not None:
+        folder = Path(out_dir) / "points"
+        folder.mkdir(parents=True, exist_ok=True)
+    settings = {"design": design.name, "tire": p.tire, "minutes": minutes, "scenario_seed": scenario_seed,
+                "exceedances": es, "params": repr(p)}
+    motion = None
+    vp = vertical_params(design, p.tire)
+    relation = _relation(p.waviness)
+    rows, reused = [], 0
+    total = len(scs) * seeds
+    done = 0
+    for s in scs:
+        points = []
+        traj = None
+        for j in range(seeds):
+            seed = floor_seed0 + j
+            path = None if folder is None else folder / f"scale{s:.3f}_seed{seed}.json"
+            if path is not None and path.exists():
+                saved = json.loads(path.read_text())
+                if saved.get("settings") == settings:
+                    points.append(saved["point"])
+                    reused += 1
+                    done += 1
+                    continue
+            if motion is None:
+                motion = urban_parcours(minutes, seed=scenario_seed)
+            if traj is None:
+                if progress is not None:
+                    progress(f"s = {s:g}: horizontal chain", done / total)
+                traj = _trajectory(design, motion, s, p)[1]
+            point = _seed_point(design, vp, motion, traj, seed, es, p, None)
+            if path is not None:
+                atomic_write_text(path, json.dumps({"settings": settings, "point": point}, default=json_default))
+            points.append(point)
+            done += 1
+            if progress is not None:
+                progress(f"s = {s:g}: seed {seed} done", done / total)
+        for e in es:
+            rows.append({"scale": s, **_summarise(points, e, relation)})
+    return {"design": design.name, "tire": p.tire, "minutes": minutes, "seeds": seeds, "scales": scs,
+            "exceedances": es, "rows": rows, "points_reused": reused,
+            "asphalt_roughness_coefficient_m3": float(relation.roughness(ASPHALT_DEPTH_GAUGE_M))}
