@@ -412,14 +412,14 @@ def test_lift_off_is_reported():
 
 
 def test_twin_wheels_of_the_full_scale_concept():
-    """Full-scale concept (twin wheels per unit, 2.6 t): a 3 m/s^2 demand is followed, the twin
-    tyres share the unit's load (friction use a/(mu g) as for a single tyre), and the numba step
-    still equals the reference."""
+    """Full-scale concept (twin wheels per unit, 2.6 t, tyre friction 1.0): a 3 m/s^2 demand is
+    followed, the twin tyres share the unit's load (friction use a/(mu g) as for a single tyre),
+    and the numba step still equals the reference."""
     fs = load_design("full-scale")
     res = _run(3.0, 3.0, 0.0, design=fs)
     late = res.t_s > 2.0
     assert res["a_x_mps2"][late].mean() == pytest.approx(3.0, rel=0.01)
-    mu = TYRE["PDX1"]  # the tyre model's friction (the design's peak_friction only sizes mu_dem)
+    mu = fs.wheel_unit.tyre.peak_friction  # the design's default tyre has the design's friction (1.0)
     for i in (1, 2, 3):
         # rolling resistance adds about 0.015 g / (mu g) = 2 % of utilisation on top
         assert res[f"mu_use{i}"][late].mean() == pytest.approx(3.0 / (mu * G), rel=0.04)

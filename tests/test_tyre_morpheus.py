@@ -57,3 +57,22 @@ def test_friction_circle_and_small_relaxation(tyre):
     f = tyre.forces(FZ0, 0.0, 0.0)
     assert 0.01 <= float(f.sigmax) <= 0.05 and 0.01 <= float(f.sigmay) <= 0.05
     assert float(f.Re) == pytest.approx(0.15 - FZ0 / 1.036e6 / 3, rel=1e-3)
+
+
+def test_default_tyre_of_a_design_follows_its_radius_and_friction():
+    from wmds.design import load_design
+
+    # MORPHEUS: the shipped file unchanged
+    base = MagicFormula.morpheus_solid()
+    for name in ("morpheus", "morpheus-vd2019"):
+        assert MagicFormula.for_tyre(load_design(name).wheel_unit.tyre).coefficients == base.coefficients
+    # full scale: 0.281 m twin tyres with friction 1.0
+    spec = load_design("full-scale").wheel_unit.tyre
+    mf = MagicFormula.for_tyre(spec)
+    fz = 4260.0
+    r = mf.forces(fz, 0.0, 0.0, 0.0, 5.0)
+    # a free-rolling wheel's effective radius lies between the loaded and the unloaded radius
+    deflection = fz / spec.linearised_stiffness_npm(fz)
+    assert spec.radius_m - deflection <= float(r.Re) <= spec.radius_m
+    peak = max(abs(float(mf.forces(fz, k, 0.0, 0.0, 5.0).Fx)) for k in np.linspace(0.0, 0.5, 101))
+    assert peak / fz == pytest.approx(spec.peak_friction, rel=0.05)

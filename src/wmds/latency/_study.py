@@ -398,7 +398,7 @@ def _steer_90deg_time_s(design: Design) -> float:
     from wmds.platform._dynamics import pack_parameters
     from wmds.tyre import MagicFormula
 
-    par = pack_parameters(design, MagicFormula.morpheus_solid(), PlatformParams(), 1e-3)
+    par = pack_parameters(design, MagicFormula.for_tyre(design.wheel_unit.tyre), PlatformParams(), 1e-3)
     return steering_step_time(math.pi / 2, par[K.PAR["steer_rate_max"]], par[K.PAR["steer_acc_max"]])
 
 

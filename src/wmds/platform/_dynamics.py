@@ -388,7 +388,8 @@ def simulate_platform(
         optional ``a_washout_x_mps2, a_washout_y_mps2, v_x_mps, v_y_mps, x_m, y_m`` (E) and
         ``psi_rad``; see :func:`build_reference`.
     tyre : MagicFormula, optional
-        Default ``MagicFormula.morpheus_solid()`` (a [chosen] estimate).
+        Default ``MagicFormula.for_tyre(design.wheel_unit.tyre)``: the MORPHEUS solid-tyre
+        estimate adapted to the design's radius, width, friction and stiffness ([chosen]).
     params : PlatformParams, optional
         The [chosen] controller and model parameters.
     initial : mapping, optional
@@ -404,7 +405,7 @@ def simulate_platform(
     -------
     PlatformResult
     """
-    tyre = tyre or MagicFormula.morpheus_solid()
+    tyre = tyre or MagicFormula.for_tyre(design.wheel_unit.tyre)
     params = params or PlatformParams()
     record_every = int(record_every)
     if record_every < 1:

@@ -85,11 +85,11 @@ def rotating_mass_kg(design: Design, wheel_inertia_kgm2: float | None = None, ra
 
 def virtual_rotating_mass_kg(design: Design) -> float:
     """:func:`rotating_mass_kg` of the virtual prototype: its wheels roll on the Magic Formula
-    tyre that ``simulate_platform`` uses by default (``MagicFormula.morpheus_solid()``, R0 =
-    0.15 m), whatever radius the design states."""
+    tyre that ``simulate_platform`` uses by default (``MagicFormula.for_tyre``, the design's
+    unloaded radius)."""
     from wmds.tyre import MagicFormula
 
-    return rotating_mass_kg(design, radius_m=float(MagicFormula.morpheus_solid()["UNLOADED_RADIUS"]))
+    return rotating_mass_kg(design, radius_m=float(MagicFormula.for_tyre(design.wheel_unit.tyre)["UNLOADED_RADIUS"]))
 
 
 # ----------------------------------------------------------------------------- coasting
@@ -175,7 +175,7 @@ def run_holding(design: Design, *, lever_m: float = 0.3, force_steps_n: tuple[fl
     from wmds.platform._dynamics import pack_parameters
     from wmds.tyre import MagicFormula
 
-    par = pack_parameters(design, MagicFormula.morpheus_solid(), PlatformParams(), dt_s)
+    par = pack_parameters(design, MagicFormula.for_tyre(design.wheel_unit.tyre), PlatformParams(), dt_s)
     t_max = par[PK.PAR["steer_inertia"]] * par[PK.PAR["steer_acc_max"]]
     if force_steps_n is None:
         force_steps_n = tuple(np.linspace(0.0, 0.8 * t_max / lever_m, 9))

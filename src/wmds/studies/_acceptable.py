@@ -257,7 +257,9 @@ def search_roughness(level: Callable[[float], dict[float, float]], exceedances: 
     for e in exceedances:
         l1 = base[e]
         if not l1 > 0.0:
-            raise ParameterError("the floor causes no vibration at the head (a_v = 0): no finite limit")
+            raise ParameterError(
+                f"a_v is zero for more than {1 - e:.0%} of the time (the platform stands still that long), so "
+                f"every floor meets an exceedance of {e:g}: choose a smaller exceedance or a scenario that moves")
         est = phi1 * (threshold / l1) ** 2
         if linear:
             est *= 1.0 - 1e-9  # the level lands on the threshold: keep it from rounding above
@@ -384,9 +386,11 @@ def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, acc
     of the design) is taken at every sample.
 
     Returns ``weber_ratio_max``, ``weber_ratio_q95_max`` and per acceleration the 50 % / 95 %
-    quantiles and maximum; accelerations beyond the tyres' static friction are skipped.
+    quantiles and maximum. Accelerations whose force per wheel unit reaches 95 % of the tyres'
+    static friction mu F_s are skipped (the wheel would spin up on the first load dip; the margin
+    is [chosen]).
     """
-    tyre = tyre or MagicFormula.morpheus_solid()
+    tyre = tyre or MagicFormula.for_tyre(design.wheel_unit.tyre)
     pl, wu = design.platform, design.wheel_unit
     nw = wu.tyre.wheels_per_unit
     jw = wheel_inertia_kgm2
@@ -532,7 +536,7 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
     from wmds.scenario import urban_parcours
 
     p = params or AcceptableSurfaceParams()
-    exceedances = [_check_exceedance(e) for e in (exceedance if isinstance(exceedance, Sequence) else [exceedance])]
+    exceedances = [_check_exceedance(float(e)) for e in np.atleast_1d(np.asarray(exceedance, dtype=float))]
     if not exceedances:
         raise ParameterError("give at least one exceedance")
     if not (isinstance(seeds, int) and 1 <= seeds <= 1000):

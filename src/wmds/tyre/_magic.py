@@ -138,6 +138,31 @@ class MagicFormula:
         """The shipped [chosen] estimate of MORPHEUS's Gumasol Softy solid tyre (``data/morpheus_solid.tir``)."""
         return cls.from_tir(_data_path("morpheus_solid.tir"))
 
+    @classmethod
+    def for_tyre(cls, tyre) -> MagicFormula:
+        """The default Magic Formula of a design's tyre (``wmds.design.Tyre``).
+
+        Until a ``.tir`` file of the real tyre is given, the MORPHEUS solid-tyre estimate stands in
+        for any tyre [chosen], adapted to what the design states: unloaded radius,
+        friction (``LMUX = LMUY = peak_friction / PDX1``) and vertical stiffness (the datasheet
+        value, else the static characteristic linearised at the file's nominal load). For the
+        MORPHEUS presets this is the shipped file unchanged.
+        """
+        base = cls.morpheus_solid()
+        changes: dict[str, float] = {}
+        if tyre.radius_m != base["UNLOADED_RADIUS"]:
+            changes["UNLOADED_RADIUS"] = float(tyre.radius_m)
+        mu_scale = float(tyre.peak_friction) / base["PDX1"]
+        if abs(mu_scale - 1.0) > 1e-12:
+            changes["LMUX"] = changes["LMUY"] = mu_scale
+        cz = tyre.vertical_stiffness_datasheet_npm or tyre.linearised_stiffness_npm(base["FNOMIN"])
+        if cz != base["VERTICAL_STIFFNESS"]:
+            changes["VERTICAL_STIFFNESS"] = float(cz)
+        if not changes:
+            return base
+        out = base.replace(**changes)
+        return MagicFormula(out.coefficients, name=f"{base.name} adapted to {tyre.name}", fittyp=base.fittyp)
+
     def replace(self, **coefficients: float) -> MagicFormula:
         """A copy with some coefficients changed (upper-case names), e.g. ``replace(PHX1=0.0)``."""
         unknown = [k for k in coefficients if k not in PARAMETER_INDEX]
