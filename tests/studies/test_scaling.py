@@ -12,6 +12,7 @@ from scipy import stats
 
 from wmds._errors import ParameterError
 from wmds.cli import main
+from wmds.cueing import IdealMcaParams
 from wmds.design import load_design
 from wmds.scenario import VehicleMotion, lateral_step
 from wmds.studies import power_law_fit, scaling_study
@@ -86,7 +87,7 @@ def test_acceleration_maximum_scales_with_s_for_a_short_pulse():
     #   s A - c <= max|a_tr| <= s A,   c = g sin(th_acc (width/2)^2 / 2) + j width/2  (~0.08 m/s^2)
     # (exact tilted-head form vs. this small-angle form: relative error ~theta^2/2 < 1e-4).
     rise = width / 2
-    c = G * math.sin(design.perception.tilt_acceleration_radps2 * rise ** 2 / 2) + 0.1 * rise
+    c = G * math.sin(design.perception.tilt_acceleration_radps2 * rise ** 2 / 2) + IdealMcaParams().washout_jerk_max_mps3 * rise
     # ln Q_i = ln(s_i A) + e_i with ln(1 - c/(s_i A)) <= e_i <= 0; the least-squares slope is
     # 1 + sum w_i e_i (w_i = centred ln s_i / sum of squares): bound it by the worst e_i per sign.
     x = np.log(scales) - np.log(scales).mean()

@@ -79,7 +79,7 @@ def test_compare_bands_verdicts():
     assert inside.measured_max[j8] == pytest.approx(1.2 / math.sqrt(2), rel=1e-9)
     assert inside.inside_range[j8] and inside.inside_quantiles[j8]
     assert not inside.inside_range[j2]  # 0.3 against 0.08 ... 0.12
-    d = inside.to_dict()
+    d = inside.to_dict("mps2")
     assert d["trials"] == 4 and "simulated_rms_mps2" in d["bands"][0]
     with pytest.raises(Exception, match="Nyquist"):
         compare_bands(t, measured, 100.0)

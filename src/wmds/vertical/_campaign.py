@@ -574,8 +574,11 @@ def bar_campaign(params: VerticalParams, speeds_mps: Sequence[float] = (1.0, 2.0
     quiet = replace(setup, floor_roughness_m3=0.0, noise_mps2=0.0, noise_radps2=0.0)
     start = int(round(pre_s * setup.sample_rate_hz))
     out = []
+    # independent floors per speed: seeds spawned from ``seed`` (seed + j would reuse the floors of
+    # speed j + 1 of the campaign with seed + 1)
+    speed_seeds = np.random.SeedSequence(int(seed)).generate_state(len(speeds))
     for j, v in enumerate(speeds):
-        tr = simulate_bar_trials(params, v, trials, setup=setup, seed=seed + j)
+        tr = simulate_bar_trials(params, v, trials, setup=setup, seed=int(speed_seeds[j]))
         fs = tr.sample_rate_hz
         az, peaks = synchronise_trials(tr.a_z_mps2, fs, pre_s=pre_s, post_s=post_s)
         pitch, _ = synchronise_trials(tr.pitch_acc_radps2, fs, pre_s=pre_s, post_s=post_s, peaks=peaks)

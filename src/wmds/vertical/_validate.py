@@ -139,8 +139,12 @@ class BandComparison:
         """Share of bands in which the simulation lies within the measured min ... max."""
         return float(np.mean(self.inside_range))
 
-    def to_dict(self, unit: str = "mps2") -> dict[str, object]:
-        """JSON-ready table, one entry per band (``unit`` names the r.m.s. keys' unit)."""
+    def to_dict(self, unit: str) -> dict[str, object]:
+        """JSON-ready table, one entry per band; ``unit`` names the r.m.s. keys' unit: ``"mps2"``
+        for translational, ``"radps2"`` for rotational accelerations (required, so that pitch and
+        roll tables do not carry a wrong unit)."""
+        if unit not in ("mps2", "radps2"):
+            raise ParameterError(f"unit {unit!r}: use 'mps2' or 'radps2'")
         rows = []
         for j, (lo, fm, hi) in enumerate(self.bands_hz):
             rows.append({"lower_hz": lo, "mid_hz": fm, "upper_hz": hi,
@@ -314,6 +318,8 @@ def compare_distributions(a: TvvDistribution | ArrayLike, b: TvvDistribution | A
     thin : int
         Keep every ``thin``-th value (e.g. ``round(tau_s fs)`` for roughly independent samples).
     """
+    if int(thin) != thin or thin < 1:
+        raise ParameterError(f"thin = {thin!r}: keep every n-th value with a whole n >= 1")
     va = np.asarray(a.values_mps2 if isinstance(a, TvvDistribution) else a, float).ravel()[::int(thin)]
     vb = np.asarray(b.values_mps2 if isinstance(b, TvvDistribution) else b, float).ravel()[::int(thin)]
     if va.size < 2 or vb.size < 2:
