@@ -9,7 +9,11 @@ import typer
 
 
 def _ms(x: float | None) -> str:
-    return "   -  " if x is None else f"{x * 1e3:6.1f}"
+    return "   -  " if x is None else f"{x * 1e3:6.1f}"  # None: not reached (or not measurable)
+
+
+def _margin_ms(x: float | None) -> str:
+    return "none (not reached)" if x is None else f"{x * 1e3:+.1f}"
 
 
 def register(app: typer.Typer) -> None:
@@ -56,14 +60,18 @@ def register(app: typer.Typer) -> None:
                       f"{e['speed_mps']:6.2f} {e['misalignment_deg']:5.0f}deg  {_ms(e['iacl50_s'])} "
                       f"{_ms(e['iacl50_max_s'])}      {_ms(e['iaclgain_s'])} {_ms(e['iaclgain_max_s'])}")
         v = result["verdict"]
-        out.print(f"  worst case {result['worst_case']}: IACL_50% {result['worst_iacl50_s'] * 1e3:.1f} ms "
-                  f"(limit {v['iacl50_limit_s'] * 1e3:.0f}, margin {v['iacl50_margin_s'] * 1e3:+.1f}); "
-                  f"IACL_gain {result['worst_iaclgain_s'] * 1e3:.1f} ms in {result['worst_gain_case']} "
-                  f"(limit {v['iaclgain_limit_s'] * 1e3:.0f}, margin {v['iaclgain_margin_s'] * 1e3:+.1f})")
+        out.print(f"  worst case {result['worst_case']}: IACL_50% {_ms(result['worst_iacl50_s']).strip()} ms "
+                  f"(limit {v['iacl50_limit_s'] * 1e3:.0f}, margin {_margin_ms(v['iacl50_margin_s'])}); "
+                  f"IACL_gain {_ms(result['worst_iaclgain_s']).strip()} ms in {result['worst_gain_case']} "
+                  f"(limit {v['iaclgain_limit_s'] * 1e3:.0f}, margin {_margin_ms(v['iaclgain_margin_s'])})")
+        for nr in v["not_reached"]:
+            out.print(f"  [red]not reached[/]: {nr['case']} {nr['direction']} {nr['kind']} "
+                      f"{nr['amplitude_mps2']:g} m/s^2 at {nr['speed_mps']:g} m/s, peak {nr['peak_mps2']:.2f} m/s^2 "
+                      f"({nr['repetitions_reached']} of {result['repetitions']} repetitions reached both levels)")
         lo = v["lower_limit"]
         out.print(f"  verdict: {'[green]PASS[/]' if v['pass'] else '[red]FAIL[/]'} (upper limits); lower limit "
-                  f"(visual latency {lo['visual_latency_s'] * 1e3:.0f} ms): fastest cue "
-                  f"{lo['fastest_iaclgain_s'] * 1e3:.1f} ms, margin {lo['margin_s'] * 1e3:+.1f} ms "
+                  f"(visual latency {lo['visual_latency_s'] * 1e3:.0f} ms): fastest cue (unfiltered) "
+                  f"{_ms(lo['fastest_iaclgain_s']).strip()} ms, margin {_margin_ms(lo['margin_s'])} ms "
                   f"{'ok' if lo['pass'] else '(the motion cue can lead the visual one)'}")
         out.print(f"  90 deg steering step: {result['steer_90deg_step_s'] * 1e3:.0f} ms time-optimal, "
                   f"{_ms(result['steer_90deg_measured_s']).strip()} ms simulated "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -43,7 +44,8 @@ def _identify(experiment: str, file: Path | None, virtual: bool, design, map_out
         # the grid (and, for --virtual, the truth) of the design's loss model
         grid = EfficiencyMap.for_design(design.model_copy(
             update={"powertrain": pt.model_copy(update={"efficiency_map": "loss-model"})}))
-        emap, ok = idf.identify_efficiency_map(log, grid.speed_radps, grid.torque_nm)
+        # the controller's idle power is booked apart from the map (no efficiency): subtract it
+        emap, ok = idf.identify_efficiency_map(log, grid.speed_radps, grid.torque_nm, idle_w=pt.controller_loss_w)
         res.update({"grid_points": int(ok.size), "identified_points": int(ok.sum()),
                     "speed_radps": emap.speed_radps.tolist(), "torque_nm": emap.torque_nm.tolist(),
                     "efficiency": emap.efficiency.tolist(), "identified": ok.tolist(),
@@ -81,7 +83,7 @@ def register(app: typer.Typer) -> None:
         from wmds.design import load_design
 
         d = load_design(design)
-        with err.status(f"{experiment} experiment", spinner="dots") if not as_json else _null():
+        with err.status(f"{experiment} experiment", spinner="dots") if not as_json else nullcontext():
             res = _identify(experiment, file, virtual, d, map_out)
         if as_json:
             _print_json(res)
@@ -103,8 +105,10 @@ def register(app: typer.Typer) -> None:
         scenario_src: Annotated[str, typer.Option("--scenario", help="Scenario .csv/.parquet, or 'urban'.")] = "urban",
         minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 20.0,
         seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
-        scale: Annotated[float, typer.Option(help="Motion scaling factor s (the criterion: s = 1).")] = 1.0,
-        session_h: Annotated[float, typer.Option("--session-h", help="Required session length, h.")] = 4.0,
+        scale: Annotated[float, typer.Option(
+            help="Motion scaling factor s, 0 < s <= 2 (the criterion: s = 1).")] = 1.0,
+        session_h: Annotated[Optional[float], typer.Option(
+            "--session-h", help="Required session length, h [default: wmds.studies.SESSION_H_DEFAULT, 4 h].")] = None,
         accumulator: Annotated[Optional[str], typer.Option(
             help="Accumulator model: circuit | ideal (default: the design's).")] = None,
         as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
@@ -116,17 +120,16 @@ def register(app: typer.Typer) -> None:
         from wmds import scenario
         from wmds.cli import _print_json, err, out
         from wmds.design import load_design
-        from wmds.powertrain import Accumulator, PowertrainParams
-        from wmds.studies import energy_study
+        from wmds.studies import SESSION_H_DEFAULT, energy_study
 
         d = load_design(design)
+        session_h = SESSION_H_DEFAULT if session_h is None else session_h
         if not (0.0 < scale <= 2.0):
             raise ParameterError(f"--scale {scale}: must be in (0, 2]")
         if accumulator not in (None, "circuit", "ideal"):
             raise ParameterError(f"--accumulator {accumulator!r}: choose circuit or ideal")
-        params = None
-        if accumulator is not None:
-            params = PowertrainParams(accumulator=Accumulator.from_design(d, ideal=accumulator == "ideal"))
+        if accumulator is not None:  # in the design, so that the platform's power cap agrees (ideal: none)
+            d = d.model_copy(update={"powertrain": d.powertrain.model_copy(update={"accumulator_model": accumulator})})
         if scenario_src == "urban":
             if not (0 < minutes <= 600):
                 raise ParameterError(f"--minutes {minutes}: must be in (0, 600]")
@@ -143,7 +146,7 @@ def register(app: typer.Typer) -> None:
                 nxt = {"motion cueing + platform": "energy", "energy": "done"}.get(label, label)
                 bar.update(task, completed=1 + done, description=nxt)
 
-            study = energy_study(d, motion, scale=scale, session_h=session_h, params=params, progress=step)
+            study = energy_study(d, motion, scale=scale, session_h=session_h, progress=step)
         s = {**study.summary, "scenario": scenario_src}
         if scenario_src == "urban":
             s.update({"minutes": minutes, "seed": seed})
@@ -163,11 +166,3 @@ def register(app: typer.Typer) -> None:
         out.print(f"  run time full to empty {rt:.2f} h vs session {c['session_h']:g} h: {verdict} "
                   f"(margin {c['margin_h']:+.2f} h, {c['margin_ratio']:+.0%})" if rt is not None
                   else f"  the run did not discharge the accumulator: {verdict}")
-
-
-class _null:
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False

@@ -108,7 +108,10 @@ def test_filter_delay_on_a_ramp_is_the_butterworth_group_delay(order):
     fc = 30.0
     t = np.arange(0.0, 2.0, DT)
     lag_s = float(np.mean((t - measurement_filter(t, DT, fc, order))[-200:]))
-    # analogue: 1 / (omega_c sin(pi / 2n)); the bilinear design differs by O((omega_c dt)^2) < 1 %
+    # analogue: 1 / (omega_c sin(pi / 2n)). (omega_c dt)^2 = 3.5 %, but it enters with a small
+    # coefficient: the bilinear map keeps the DC delay, and pre-warping raises the prototype's
+    # cut-off by tan(omega_c dt / 2) / (omega_c dt / 2) = 1 + (omega_c dt)^2 / 12, so the lag is
+    # 0.30 % shorter for every order; 1 % holds it
     assert lag_s == pytest.approx(filter_group_delay_s(fc, order), rel=0.01)
     assert filter_group_delay_s(fc, 2) == pytest.approx(math.sqrt(2) / (2 * math.pi * fc))
 

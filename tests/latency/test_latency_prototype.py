@@ -134,17 +134,73 @@ def test_quick_study_keys_verdict_and_worst_case():
     s = latency_study(MORPHEUS, quick=True)
     json.dumps(s, allow_nan=False)
     assert set(s["per_case"]) == set(CASES)
-    done = [e for e in s["cases"] if e["reached"]]
     assert s["worst_case"] == "2.1.2"  # the spec's worst case: standstill, wheels 90 deg off
-    assert s["worst_iacl50_s"] == pytest.approx(max(e["iacl50_max_s"] - e["vehicle_iacl50_s"] for e in done))
     v = s["verdict"]
-    assert v["iacl50_margin_s"] == pytest.approx(v["iacl50_limit_s"] - v["iacl50_worst_s"])
-    assert v["pass"] == (v["iacl50_margin_s"] >= 0 and v["iaclgain_margin_s"] >= 0)
+    assert v["not_reached"] == [] and v["pass"] == (v["iacl50_margin_s"] >= 0 and v["iaclgain_margin_s"] >= 0)
     assert set(v["lower_limit"]) >= {"visual_latency_s", "fastest_iaclgain_s", "margin_s", "pass"}
     assert [r["condition"] for r in s["comparison"]["rows"]][0] == "standstill"
     assert s["hexapod_dead_time_included"] is False
-    for e in done:
-        assert e["iacl50_max_s"] >= e["iacl50_s"] and e["iaclgain_max_s"] >= e["iaclgain_s"] >= e["iaclgain_min_s"]
+    # the parameters come along, so the figure can redraw the worst condition as it ran
+    assert LatencyParams(**{k: tuple(x) if isinstance(x, list) else x
+                            for k, x in json.loads(json.dumps(s["params"])).items()}) == LatencyParams.quick()
+    # the simulator's worst IACL_50% is at least the unavoidable part: the filter's delay of an
+    # ideal step (no platform beats an ideal step read through the same filter)
+    assert s["worst_iacl50_s"] >= max(e["ideal_iacl50_s"] for e in s["cases"] if e["kind"] == "step")
+    for e in s["cases"]:
+        if e["reached"]:
+            assert e["iacl50_max_s"] >= e["iacl50_s"] and e["iaclgain_max_s"] >= e["iaclgain_s"] >= e["iaclgain_min_s"]
+
+
+def test_a_step_the_platform_cannot_reach_fails_the_verdict():
+    # 25 m/s^2 lies far beyond the tyres' friction (mu = 0.8: at most about 7.8 m/s^2), so its
+    # 50 % level (12.5 m/s^2) is never reached: infinite latency, whatever the other conditions
+    s = latency_study(MORPHEUS, params=LatencyParams.quick(amplitudes_mps2=(2.0, 25.0), repetitions=2))
+    json.dumps(s, allow_nan=False)
+    v = s["verdict"]
+    assert v["pass"] is False
+    assert v["iacl50_worst_s"] is None and v["iacl50_margin_s"] is None and s["worst_iacl50_s"] is None
+    missed = [nr for nr in v["not_reached"] if nr["amplitude_mps2"] == 25.0]
+    assert missed and all(nr["peak_mps2"] < 0.8 * 9.81 < 12.5 for nr in missed)
+    assert all(nr["repetitions_reached"] == 0 for nr in missed)
+    assert any(d["not_reached"] > 0 and d["wmds_iacl50_max_s"] is None for d in s["per_case"].values())
+
+
+def test_one_repetition_missing_a_crossing_makes_the_condition_not_reached(monkeypatch):
+    import wmds.latency._study as study
+
+    calls = []
+
+    def noise(n, rms, rng):  # repetition 1 only: a strong negative drift from the step on
+        calls.append(n)
+        x = np.zeros(n)
+        if len(calls) == 2:  # lead 0.3 s = window 0.3 s: the step is the middle sample
+            x[n // 2:] = -np.linspace(0.0, 50.0, n - n // 2)
+        return x
+
+    monkeypatch.setattr(study, "measurement_noise", noise)
+    cond = LatencyCondition("2a", "step", "longitudinal", 2.0, 0.0)
+    e = run_condition(MORPHEUS, cond, LatencyParams(repetitions=3, window_s=0.3)).entry
+    assert e["measurable"] and not e["reached"] and e["repetitions_reached"] == 2
+    assert e["iacl50_max_s"] is None  # its worst repetition is infinitely late
+    assert e["raw_iacl50_s"] is not None  # the platform itself does reach the level
+
+
+def test_aligned_longitudinal_onset_is_bounded_by_the_drive_torque_lag():
+    # At standstill with aligned wheels the force along the demand is at most the drive torque
+    # over the rolling radius (spin-up of the wheel and slip build-up only take from it). The
+    # torque follows its command through a first-order lag tau; in the first milliseconds the
+    # command is the step's feed-forward (the velocity error, hence the feedback, is still ~0),
+    # so the acceleration is at most A (1 - exp(-t / tau)) and reaches A / 2 no earlier than
+    # tau ln 2, plus one sample (the step acts in the simulation step ending at t_step).
+    # (With a much slower drive, tau = 50 ms, the feedback builds up and overdrives the command,
+    # so this is a bound for the design's fast drive, not for any tau.)
+    tau = MORPHEUS.wheel_unit.drive.torque_lag_s
+    e = run_condition(MORPHEUS, LatencyCondition("2a", "step", "longitudinal", 2.0, 0.0), CLEAN).entry
+    assert e["case"] == "1.2"
+    assert e["raw_iacl50_s"] >= tau * math.log(2) + 1e-3
+    assert e["raw_iaclgain_s"] >= tau * math.log(1 / (1 - 0.2 / 2.0)) + 1e-3
+    # the lower limit is read on this unfiltered signal: the filter only delays a rising cue
+    assert e["onset_iaclgain_s"] == e["raw_iaclgain_s"] < e["iaclgain_s"]
 
 
 def test_cli_latency_json_and_text(capsys, tmp_path):

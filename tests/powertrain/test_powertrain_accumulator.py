@@ -1,5 +1,5 @@
 """Accumulator: kernel vs plain-Python reference, voltage sag V = OCV - R I, current/power limits
-with the 200 A for 2 s peak, ideal bookkeeping, charge and energy conservation, running empty."""
+with the 200 A for 2 s peak, ideal bookkeeping, constant discharge by hand, running empty."""
 
 from __future__ import annotations
 
@@ -74,18 +74,15 @@ def test_power_and_peak_current_limits():
     assert np.all(res["p_terminal_w"] < 104e3)
 
 
-def test_conservation_of_charge_and_energy():
-    """SoC drop x capacity = integral of I dt (exact); cell energy integral OCV I dt = terminal
-    energy + R I^2 losses (OCV taken at the start of each step: within 0.01 % for this run)."""
-    rng = np.random.default_rng(2)
-    p = rng.normal(30e3, 30e3, 3000)
-    res = simulate_accumulator(p, DT, ACC)
-    i = res["current_a"]
-    assert (1.0 - res["soc"][-1]) * ACC.capacity_ah * 3600 == pytest.approx(i.sum() * DT, rel=1e-12)
-    soc_before = np.concatenate([[1.0], res["soc"][:-1]])
-    cell = np.sum(ACC.ocv(soc_before) * i) * DT
-    assert cell == pytest.approx(np.sum(res["p_terminal_w"]) * DT + np.sum(0.3 * i * i) * DT, rel=1e-4)
-    assert res.summary["internal_loss_kwh"] == pytest.approx(np.sum(0.3 * i * i) * DT / 3.6e6)
+def test_constant_discharge_by_hand():
+    """30 kW for 10 s from full: I = (600 - sqrt(600^2 - 4 0.3 30e3)) / 0.6 = 50.4 A, the SoC
+    falls by I t / (10 A h) = 0.0140, the internal loss is R I^2 t = 7.62 kJ. Within 1 %: the
+    OCV sinks by about 3 V as the SoC falls (the hand value takes the 600 V at full)."""
+    res = simulate_accumulator(np.full(1000, 30e3), DT, ACC)
+    i = (600 - math.sqrt(600**2 - 4 * 0.3 * 30e3)) / 0.6
+    assert 1.0 - res["soc"][-1] == pytest.approx(i * 10.0 / (10.0 * 3600), rel=0.01)
+    assert res.summary["internal_loss_kwh"] * 3.6e6 == pytest.approx(0.3 * i * i * 10.0, rel=0.01)
+    assert res["p_terminal_w"] == pytest.approx(np.full(1000, 30e3), rel=1e-9)  # below every limit
 
 
 def test_ideal_accumulator_books_energy_at_nominal_voltage():

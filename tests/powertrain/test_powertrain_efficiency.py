@@ -45,9 +45,13 @@ def test_motoring_divides_generating_multiplies():
 
 
 def test_loss_model_map_at_grid_points_and_physical_shape():
+    """The design's map samples the loss model without its constant 50 W (an idle loss is no
+    efficiency; ``evaluate_energy`` books it per drive): at 200 rad/s, 100 N m eta is
+    20000 / (20000 + 958) = 0.954 there instead of 20000 / 21008."""
     emap = EfficiencyMap.for_design(D)
-    np.testing.assert_allclose(emap.efficiency, LOSS.motoring_efficiency(emap.speed_radps[:, None],
-                                                                          emap.torque_nm[None, :]))
+    np.testing.assert_allclose(emap.efficiency, LOSS.without_constant().motoring_efficiency(
+        emap.speed_radps[:, None], emap.torque_nm[None, :]))
+    assert LOSS.without_constant().motoring_efficiency(200.0, 100.0) == pytest.approx(20000 / 20958)
     assert emap.torque_nm[-1] == 240.0  # motor peak torque
     assert emap.speed_radps[-1] == pytest.approx(1.25 * 12.0 / 0.15 * 5.0)
     # physically shaped: zero at zero torque/speed, best in the middle, 0.9...0.97 at its peak
@@ -71,3 +75,13 @@ def test_csv_round_trip_and_errors(tmp_path):
         EfficiencyMap(np.array([0.0, 1.0]), np.array([0.0, 1.0]), np.full((2, 2), 1.5))
     design = D.model_copy(update={"powertrain": D.powertrain.model_copy(update={"efficiency_map": str(path)})})
     assert EfficiencyMap.for_design(design).efficiency.shape == emap.efficiency.shape
+
+
+def test_no_loss_at_rest_gives_zero_efficiency_not_nan():
+    """With controller_loss_w = 0 the loss at (0, 0) is 0 and P/(P + loss) is 0/0: eta is
+    defined as 0 there (no mechanical power), and the map stays valid."""
+    loss = LOSS.without_constant()
+    assert loss.motoring_efficiency(0.0, 0.0) == 0.0
+    assert loss.motoring_efficiency(0.0, 50.0) == 0.0  # stall: copper loss, no power
+    design = D.model_copy(update={"powertrain": D.powertrain.model_copy(update={"controller_loss_w": 0.0})})
+    assert np.all(np.isfinite(EfficiencyMap.for_design(design).efficiency))

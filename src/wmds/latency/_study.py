@@ -303,7 +303,10 @@ def run_condition(design: Design, cond: LatencyCondition, params: LatencyParams 
     kw = dict(gain_threshold_mps2=p.gain_threshold_mps2, baseline_s=p.baseline_s)
     veh = indicator_times(t, demand, t_step, target_mps2=target, **kw)
     ideal = indicator_times(t, filt(demand), t_step, target_mps2=target, **kw)
+    raw = indicator_times(t, f, t_step, target_mps2=target, **kw)  # unfiltered, noise-free
     clean = filt(f)
+    # only the demand side can make a condition unmeasurable (a steering step whose car response
+    # stays below the gain threshold); a platform that misses a level has infinite latency
     measurable = target is not None or veh.peak_mps2 >= p.gain_threshold_mps2
     i50, ig = [], []
     measured = clean
@@ -316,7 +319,10 @@ def run_condition(design: Design, cond: LatencyCondition, params: LatencyParams 
         i50.append(ind.iacl50_s)
         ig.append(ind.iaclgain_s)
     i50a, iga = np.array(i50), np.array(ig)
-    reached = bool(measurable and np.all(np.isfinite(i50a)) and np.all(np.isfinite(iga)))
+    ok_reps = int(np.sum(np.isfinite(i50a) & np.isfinite(iga)))
+    # a condition counts as reached only if every repetition crosses both levels (the worst
+    # repetition decides, and a missed crossing is an infinite one)
+    reached = bool(measurable and ok_reps == p.repetitions)
     after = slice(n_lead, n)
     sense = 1.0 if target is None or target > 0 else -1.0
     beyond = bool(np.any(res["beyond_friction"][after] > 0))
@@ -330,8 +336,10 @@ def run_condition(design: Design, cond: LatencyCondition, params: LatencyParams 
         bad = np.flatnonzero(np.abs(d1 - delta0[0] - turn) > 0.02 * abs(turn))
         settle = (bad[-1] + 1) * dt if bad.size else 0.0
 
-    def agg(a, fn):
-        return _nan_to_none(float(fn(a))) if reached else None
+    def agg(a, fn):  # None where any repetition missed the level (or not measurable)
+        return float(fn(a)) if measurable and np.all(np.isfinite(a)) else None
+
+    onset = raw.iaclgain_s - veh.iaclgain_s if measurable else math.nan
 
     entry = {
         "case": lc.case,
@@ -342,7 +350,9 @@ def run_condition(design: Design, cond: LatencyCondition, params: LatencyParams 
         "speed_mps": float(v),
         "misalignment_deg": math.degrees(lc.misalignment_rad),
         "heading_offset_deg": math.degrees(float(offset)) + 0.0,
+        "measurable": bool(measurable),
         "reached": reached,
+        "repetitions_reached": ok_reps if measurable else 0,
         "iacl50_s": agg(i50a, np.mean),
         "iacl50_max_s": agg(i50a, np.max),
         "iaclgain_s": agg(iga, np.mean),
@@ -352,6 +362,9 @@ def run_condition(design: Design, cond: LatencyCondition, params: LatencyParams 
         "vehicle_iaclgain_s": _nan_to_none(veh.iaclgain_s) if measurable else None,
         "ideal_iacl50_s": _nan_to_none(ideal.iacl50_s) if measurable else None,
         "ideal_iaclgain_s": _nan_to_none(ideal.iaclgain_s) if measurable else None,
+        "raw_iacl50_s": _nan_to_none(raw.iacl50_s) if measurable else None,
+        "raw_iaclgain_s": _nan_to_none(raw.iaclgain_s) if measurable else None,
+        "onset_iaclgain_s": _nan_to_none(onset),
         "peak_mps2": float(sense * clean[after].max() if sense > 0 else clean[after].min()),
         "cross_axis_peak_mps2": float(np.abs(filt(cross)[after]).max()),
         "beyond_friction": beyond,
@@ -402,6 +415,15 @@ def _steer_90deg_time_s(design: Design) -> float:
     return steering_step_time(math.pi / 2, par[K.PAR["steer_rate_max"]], par[K.PAR["steer_acc_max"]])
 
 
+def _minus(a: float | None, b: float | None) -> float:
+    """a - b, or +inf where the platform's indicator a was not reached."""
+    return math.inf if a is None else a - (b or 0.0)
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
 def _severity(e: dict) -> tuple:
     return (e["_wmds50"], CASES.index(e["case"]))
 
@@ -431,15 +453,23 @@ def latency_study(
         JSON-ready: ``cases`` (one entry per condition: ``case``, ``campaign``, ``direction``,
         ``amplitude_mps2``, ``speed_mps``, ``misalignment_deg``, ``heading_offset_deg``,
         ``iacl50_s`` (mean over repetitions), ``iacl50_max_s``, ``iaclgain_s``,
-        ``iaclgain_min_s``, ``iaclgain_max_s``, the demand's own ``vehicle_*`` (unfiltered) and
-        ``ideal_*`` (filtered) indicators, ``peak_mps2``, ``cross_axis_peak_mps2``,
-        ``beyond_friction``, ``steer_settle_s``, ``reached``, ``condition``); ``worst_case``,
-        ``worst_iacl50_s``, ``worst_gain_case``, ``worst_iaclgain_s`` (simulator part: the
-        virtual car's own response time subtracted, filter included); ``per_case`` (worst per
-        case); ``steer_90deg_step_s`` (time-optimal with the model's limits),
+        ``iaclgain_min_s``, ``iaclgain_max_s`` (raw, as measured; null where a repetition never
+        reached the level), the demand's own ``vehicle_*`` (unfiltered) and ``ideal_*``
+        (filtered) indicators, the platform's unfiltered noise-free ``raw_iacl50_s``,
+        ``raw_iaclgain_s`` and ``onset_iaclgain_s`` (raw minus the car's own), ``peak_mps2``,
+        ``cross_axis_peak_mps2``, ``beyond_friction``, ``steer_settle_s``, ``measurable``
+        (False only where the car's own response stays below the gain threshold), ``reached``
+        (every repetition crossed both levels), ``repetitions_reached``, ``condition``);
+        ``worst_case``, ``worst_iacl50_s``, ``worst_gain_case``, ``worst_iaclgain_s`` (simulator
+        part: the virtual car's own response time subtracted, filter included; null where the
+        worst condition was not reached); ``per_case`` (per case: ``wmds_iacl50_max_s``,
+        ``wmds_iaclgain_max_s`` (simulator part, null if one was not reached), ``conditions``,
+        ``not_reached``); ``steer_90deg_step_s`` (time-optimal with the model's limits),
         ``steer_90deg_measured_s`` (settling of the simulated 90 deg re-orientation);
-        ``verdict``; ``comparison``; ``filter``, ``noise_rms_mps2``, ``repetitions``,
-        ``signal``, ``hexapod_dead_time_s``, ``elapsed_s``.
+        ``verdict`` (``pass``, worst values and margins, ``not_reached``, ``not_measurable``,
+        ``lower_limit``); ``comparison``; ``params`` (``dataclasses.asdict`` of the
+        parameters); ``filter``, ``noise_rms_mps2``, ``repetitions``, ``signal``,
+        ``hexapod_dead_time_s``, ``elapsed_s``.
     """
     t0 = time.perf_counter()
     p = params or (LatencyParams.quick() if quick else LatencyParams())
@@ -455,35 +485,47 @@ def latency_study(
             progress(k + 1, total, f"{cond.campaign} {cond.direction} {cond.speed_mps:g} m/s")
     cases, cars = entries[: len(conds)], entries[len(conds):]
     for e in entries:
-        ok = e["reached"]
-        e["_wmds50"] = e["iacl50_max_s"] - e["vehicle_iacl50_s"] if ok else -math.inf
-        e["_wmdsg"] = e["iaclgain_max_s"] - e["vehicle_iaclgain_s"] if ok else -math.inf
-        e["_wmdsg_min"] = e["iaclgain_min_s"] - e["ideal_iaclgain_s"] if ok else math.inf
-    done = [e for e in cases if e["reached"]]
-    if not done:
-        raise ParameterError("no condition reached its indicators; check the campaign parameters")
-    worst = max(done, key=_severity)
-    worst_g = max(done, key=lambda e: (e["_wmdsg"], CASES.index(e["case"])))
-    fastest = min(done, key=lambda e: e["_wmdsg_min"])
+        # simulator's part (the car's own time subtracted); a level not reached: infinitely late
+        e["_wmds50"] = _minus(e["iacl50_max_s"], e["vehicle_iacl50_s"])
+        e["_wmdsg"] = _minus(e["iaclgain_max_s"], e["vehicle_iaclgain_s"])
+    judged = [e for e in cases if e["measurable"]]
+    if not judged:
+        raise ParameterError("no condition is measurable (every demand stays below the gain threshold); "
+                             "check the campaign parameters")
+    worst = max(judged, key=_severity)
+    worst_g = max(judged, key=lambda e: (e["_wmdsg"], CASES.index(e["case"])))
+    onsets = [e for e in judged if e["onset_iaclgain_s"] is not None]
+    fastest = min(onsets, key=lambda e: e["onset_iaclgain_s"]) if onsets else None
     per_case = {}
     for name in CASES:
-        sel = [e for e in done if e["case"] == name]
+        sel = [e for e in judged if e["case"] == name]
         if sel:
-            w = max(sel, key=_severity)
-            per_case[name] = {"iacl50_max_s": w["_wmds50"], "iaclgain_max_s": max(e["_wmdsg"] for e in sel),
-                              "conditions": len(sel)}
-    w50, wg = worst["_wmds50"], worst_g["_wmdsg"]
-    lower = fastest["_wmdsg_min"]
+            per_case[name] = {"wmds_iacl50_max_s": _finite(max(e["_wmds50"] for e in sel)),
+                              "wmds_iaclgain_max_s": _finite(max(e["_wmdsg"] for e in sel)),
+                              "conditions": len(sel), "not_reached": sum(not e["reached"] for e in sel)}
+    w50, wg = _finite(worst["_wmds50"]), _finite(worst_g["_wmdsg"])
+    not_reached = [{"case": e["case"], "campaign": e["campaign"], "kind": e["kind"], "direction": e["direction"],
+                    "amplitude_mps2": e["amplitude_mps2"], "speed_mps": e["speed_mps"],
+                    "misalignment_deg": e["misalignment_deg"], "peak_mps2": e["peak_mps2"],
+                    "repetitions_reached": e["repetitions_reached"]} for e in judged if not e["reached"]]
+    lower = fastest["onset_iaclgain_s"] if fastest is not None else None
     verdict = {
-        "pass": bool(w50 <= p.iacl50_limit_s and wg <= p.iaclgain_limit_s),
-        "iacl50_limit_s": p.iacl50_limit_s, "iacl50_worst_s": w50, "iacl50_margin_s": p.iacl50_limit_s - w50,
-        "iaclgain_limit_s": p.iaclgain_limit_s, "iaclgain_worst_s": wg, "iaclgain_margin_s": p.iaclgain_limit_s - wg,
+        "pass": bool(w50 is not None and wg is not None and w50 <= p.iacl50_limit_s and wg <= p.iaclgain_limit_s),
+        "iacl50_limit_s": p.iacl50_limit_s, "iacl50_worst_s": w50,
+        "iacl50_margin_s": None if w50 is None else p.iacl50_limit_s - w50,
+        "iaclgain_limit_s": p.iaclgain_limit_s, "iaclgain_worst_s": wg,
+        "iaclgain_margin_s": None if wg is None else p.iaclgain_limit_s - wg,
+        "not_reached": not_reached,
+        "not_measurable": len(cases) - len(judged),
         "lower_limit": {"visual_latency_s": p.visual_latency_s, "fastest_iaclgain_s": lower,
-                        "fastest_case": fastest["case"], "margin_s": lower - p.visual_latency_s,
-                        "pass": bool(lower >= p.visual_latency_s)},
+                        "fastest_case": fastest["case"] if fastest is not None else None,
+                        "margin_s": None if lower is None else lower - p.visual_latency_s,
+                        "pass": bool(lower is not None and lower >= p.visual_latency_s)},
         "basis": ("upper limits: worst repetition as measured (filtered, filter delay not compensated), the "
-                  "virtual car's own response time subtracted; lower limit: fastest repetition with the "
-                  "filter's delay removed"),
+                  "virtual car's own response time subtracted; a condition whose level is missed in any "
+                  "repetition is not reached (infinite latency: fail, worst and margin null); lower limit: "
+                  "the earliest gain crossing of the unfiltered, noise-free acceleration at the driver, the "
+                  "virtual car's own time subtracted"),
     }
     comparison = {"rows": [], "car_lateral_response_s": CAR_LATERAL_RESPONSE_S}
     by_label = dict(zip(labels, cars))
@@ -493,17 +535,18 @@ def latency_study(
                                    "combustion_vehicle": ice, "combustion_iacl50_s": ice_s,
                                    "wmds_iacl50_s": e["iacl50_s"], "wmds_speed_mps": e["speed_mps"],
                                    "wmds_case": e["case"]})
-    lat = [e for e in done if e["direction"] == "lateral"]
-    comparison["wmds_worst_lateral_iacl50_s"] = max(e["_wmds50"] for e in lat) if lat else None
+    lat = [e for e in judged if e["direction"] == "lateral"]
+    comparison["wmds_worst_lateral_iacl50_s"] = _finite(max(e["_wmds50"] for e in lat)) if lat else None
     steer_opt = _steer_90deg_time_s(design)
     settles = [e["steer_settle_s"] for e in cases if e["steer_settle_s"] is not None and e["misalignment_deg"] > 89.0]
     for e in entries:
-        for k in ("_wmds50", "_wmdsg", "_wmdsg_min"):
+        for k in ("_wmds50", "_wmdsg"):
             e.pop(k)
     fc = p.filter_cutoff_hz
     return {
         "design": design.name,
         "quick": bool(quick),
+        "params": asdict(p),
         "signal": "f_head_mps2: specific force at the driver's head, platform frame, along the demand "
                   "(the hexapod ideal in the horizontal chain)",
         "cases": cases,
@@ -534,5 +577,5 @@ def latency_summary_for_report(design: Design) -> dict:
     s = latency_study(design, quick=True)
     keys = ("design", "quick", "worst_case", "worst_iacl50_s", "worst_gain_case", "worst_iaclgain_s",
             "steer_90deg_step_s", "steer_90deg_measured_s", "steer_90deg_requirement_s", "verdict", "comparison",
-            "per_case", "worst_condition", "filter", "gain_threshold_mps2", "elapsed_s")
+            "per_case", "worst_condition", "filter", "gain_threshold_mps2", "params", "elapsed_s")
     return {k: s[k] for k in keys}

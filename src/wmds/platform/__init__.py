@@ -11,7 +11,7 @@ from wmds.platform._control import (
     wheel_frame_forces,
     wheel_velocities,
 )
-from wmds.platform._dynamics import PlatformParams, PlatformResult, simulate_platform
+from wmds.platform._dynamics import PlatformParams, PlatformResult, simulate_platform, wheel_inertia_kgm2
 from wmds.platform._kernels import CHANNELS as PLATFORM_CHANNELS
 
 __all__ = [
@@ -26,5 +26,6 @@ __all__ = [
     "simulate_platform",
     "steering_step_time",
     "wheel_frame_forces",
+    "wheel_inertia_kgm2",
     "wheel_velocities",
 ]

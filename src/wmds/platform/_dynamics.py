@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from wmds._errors import ParameterError
+from wmds._errors import DesignError, ParameterError
 from wmds._signals import Signals
 from wmds.design import G, Design
 from wmds.platform import _kernels as K
@@ -186,10 +186,7 @@ def pack_parameters(design: Design, tyre: MagicFormula, params: PlatformParams, 
     par[P["steer_dec_frac"]] = 0.8
     # drive
     dr = wu.drive
-    jw = params.wheel_inertia_kgm2
-    if jw is None:
-        jw = EMRAX228_ROTOR_INERTIA_KGM2 * dr.gear_ratio ** 2 + 0.15
-    par[P["wheel_inertia"]] = jw
+    par[P["wheel_inertia"]] = wheel_inertia_kgm2(design, params)
     par[P["torque_lag"]] = dr.torque_lag_s
     par[P["wheel_torque_max"]] = min(dr.motor_peak_torque_nm * dr.gear_ratio, dr.gearbox_short_torque_nm)
     par[P["power_max"]] = min(dr.motor_peak_power_w, accumulator_wheel_power_limit_w(design))
@@ -231,11 +228,42 @@ def pack_parameters(design: Design, tyre: MagicFormula, params: PlatformParams, 
 
 
 def accumulator_wheel_power_limit_w(design: Design) -> float:
-    """Mechanical power one drive may take from the accumulator, W:
+    """Mechanical power one drive may take from the accumulator, W.
+
     eta (P_acc,max - P_aux) / 3 with the design's ``powertrain.limit_efficiency`` eta and
-    ``auxiliary_power_w`` (steering and hexapod are not reserved: they draw little power)."""
+    ``auxiliary_power_w``; ``inf`` (no cap) with ``powertrain.accumulator_model = "ideal"``,
+    which has no limits. Only the **drives** are capped: the steering drives and the hexapod
+    are not reserved a share although their peaks are not small (steering transients reach
+    26-32 kW on MORPHEUS and 100-150 kW on the full-scale concept, more than the drives' peaks
+    in urban driving, docs/powertrain.md). Whether the sum of all consumers was deliverable is
+    checked afterwards by the accumulator model of ``wmds.powertrain.evaluate_energy``
+    (``accumulator_limited_s``, ``unserved_kwh``).
+
+    Raises
+    ------
+    DesignError
+        If the auxiliaries take the accumulator's whole power (nothing is left to drive).
+    """
     pt = design.powertrain
-    return max(pt.limit_efficiency * (design.accumulator.max_power_w - pt.auxiliary_power_w) / 3.0, 0.0)
+    if pt.accumulator_model == "ideal":
+        return math.inf
+    p_acc, p_aux = design.accumulator.max_power_w, pt.auxiliary_power_w
+    if p_aux >= p_acc:
+        raise DesignError(f"powertrain.auxiliary_power_w = {p_aux:g} W is not below the accumulator's "
+                          f"max_power_w = {p_acc:g} W: no power is left for the drives; lower the "
+                          "auxiliary power or raise accumulator.max_power_w")
+    return pt.limit_efficiency * (p_acc - p_aux) / 3.0
+
+
+def wheel_inertia_kgm2(design: Design, params: PlatformParams | None = None) -> float:
+    """Rotational inertia reduced to one wheel, kg m^2: ``params.wheel_inertia_kgm2`` if given,
+    else the EMRAX 228 rotor times gear_ratio^2 plus 0.15 kg m^2 for wheel, rim and gearbox
+    [chosen; 1.2 kg m^2 for MORPHEUS]. The platform, the energy model and the identification
+    use this one value (the platform records it as ``summary["wheel_inertia_kgm2"]``)."""
+    jw = None if params is None else params.wheel_inertia_kgm2
+    if jw is None:
+        jw = EMRAX228_ROTOR_INERTIA_KGM2 * design.wheel_unit.drive.gear_ratio ** 2 + 0.15
+    return float(jw)
 
 
 def initial_state(par: NDArray[np.float64], tp: NDArray[np.float64], *, x_m: float = 0.0, y_m: float = 0.0,
@@ -357,7 +385,7 @@ class PlatformResult(Signals):
         (:func:`accumulator_wheel_power_limit_w`).
     summary : dict
         ``steps``, ``dt_s``, ``beyond_friction_steps``, ``lift_off_steps``, ``max_mu_use``,
-        ``max_position_error_m``.
+        ``max_position_error_m``, ``wheel_inertia_kgm2`` (the inertia used, :func:`wheel_inertia_kgm2`).
     """
 
     summary: dict
@@ -453,6 +481,7 @@ def simulate_platform(
         "lift_off_steps": int(np.count_nonzero(ch["lift_off"])) * record_every,
         "max_mu_use": float(mu.max()) if mu.size else 0.0,
         "max_position_error_m": float(err.max()) if err.size else 0.0,
+        "wheel_inertia_kgm2": float(par[K.PAR["wheel_inertia"]]),
     }
     return PlatformResult(t, ch, summary, st)
 

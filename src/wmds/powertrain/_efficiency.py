@@ -1,10 +1,15 @@
 """Motor + controller: a physical loss model and the efficiency map eta(speed, torque).
 
-The virtual prototype's "true" drive is :class:`MotorLossModel` (copper, iron, friction and a
-constant loss); the energy model, as in the feasibility thesis, uses an **efficiency map**
-(:class:`EfficiencyMap`) on a speed x torque grid, motor side, with bilinear interpolation:
-motoring P_el = P_mech / eta, generating P_el = P_mech * eta. The map is either sampled from
-the loss model (the default) or identified from constant-acceleration runs
+The virtual prototype's drive is :class:`MotorLossModel` (copper, iron, friction and a
+constant controller loss): that is the truth the experiments measure. The energy model, as in
+the feasibility thesis, uses an **efficiency map** (:class:`EfficiencyMap`) on a speed x torque
+grid, motor side, with bilinear interpolation: motoring P_el = P_mech / eta, generating
+P_el = P_mech * eta. A map cannot represent idle losses (P_mech = 0, P_el > 0 is no
+efficiency): the controller's constant loss is therefore booked separately
+(``evaluate_energy`` adds ``controller_loss_w`` per drive) and left out of the map, and the
+speed-dependent no-load loss at zero torque (iron, friction) is lost where the map's eta falls
+below ``eta_min`` (docs/powertrain.md). The map is either sampled from the loss model without
+its constant term (the default) or identified from constant-acceleration runs
 (``_identify.identify_efficiency_map``) and stored as CSV.
 """
 
@@ -64,11 +69,17 @@ class MotorLossModel:
         return np.asarray(torque_nm, float) * np.asarray(speed_radps, float) + self.loss_w(speed_radps, torque_nm)
 
     def motoring_efficiency(self, speed_radps: ArrayLike, torque_nm: ArrayLike) -> NDArray[np.float64]:
-        """eta = P_mech / P_el for motoring at |w|, |T| (0 where no mechanical power)."""
+        """eta = P_mech / P_el for motoring at |w|, |T| (0 where no mechanical power, also at
+        (0, 0) without any loss)."""
         w = np.abs(np.asarray(speed_radps, float))
         t = np.abs(np.asarray(torque_nm, float))
         p = w * t
-        return p / (p + self.loss_w(w, t))
+        den = p + self.loss_w(w, t)
+        return np.divide(p, den, out=np.zeros(np.broadcast(p, den).shape), where=den > 0)
+
+    def without_constant(self) -> MotorLossModel:
+        """The same model without the constant (idle) loss: what an efficiency map can hold."""
+        return MotorLossModel(self.copper_w_per_nm2, self.iron_w_s, self.friction_w_s2, 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,13 +145,16 @@ class EfficiencyMap:
     @classmethod
     def for_design(cls, design) -> EfficiencyMap:
         """The map the design names (``powertrain.efficiency_map``): ``"loss-model"`` samples
-        the loss model up to 1.25 x the motor speed at the design's top speed and the motor's
-        peak torque; anything else is read as a map CSV file."""
+        the loss model **without its constant term** (the controller's idle loss is booked
+        separately by ``evaluate_energy``) up to 1.25 x the motor speed at the design's top
+        speed and the motor's peak torque; anything else is read as a map CSV file (identified
+        from P_el less the controller's idle power, ``identify_efficiency_map(idle_w=...)``)."""
         choice = design.powertrain.efficiency_map
         if choice == "loss-model":
             dr = design.wheel_unit.drive
             w_max = 1.25 * design.operation.max_speed_mps / design.wheel_unit.tyre.radius_m * dr.gear_ratio
-            return cls.from_loss_model(MotorLossModel.from_design(design), w_max, dr.motor_peak_torque_nm)
+            return cls.from_loss_model(MotorLossModel.from_design(design).without_constant(), w_max,
+                                       dr.motor_peak_torque_nm)
         return cls.read_csv(choice)
 
     # ------------------------------------------------------------------ evaluation

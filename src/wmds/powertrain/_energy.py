@@ -16,7 +16,8 @@ from wmds._errors import ParameterError
 from wmds._signals import Signals
 from wmds.design import G, Design
 from wmds.powertrain._accumulator import Accumulator, AccumulatorResult, simulate_accumulator
-from wmds.powertrain._efficiency import EfficiencyMap, MotorLossModel
+from wmds.platform import wheel_inertia_kgm2
+from wmds.powertrain._efficiency import EfficiencyMap
 
 _J_TO_KWH = 1.0 / 3.6e6
 
@@ -33,8 +34,9 @@ class PowertrainParams:
     accumulator : Accumulator or None
         Overrides ``Accumulator.from_design(design)``.
     wheel_inertia_kgm2 : float or None, kg m^2
-        Rotational inertia reduced to the wheel, for the split of the hub power [chosen None: the
-        platform's default, 0.0421 i^2 + 0.15].
+        Rotational inertia reduced to the wheel, for the split of the hub power [chosen None:
+        the one the platform run used, ``platform.summary["wheel_inertia_kgm2"]``, else
+        :func:`wmds.platform.wheel_inertia_kgm2`].
     soc_empty : float
         State of charge counted as empty for the run time [chosen 0: full to empty, as the
         criterion asks; a real pack would keep a reserve].
@@ -55,7 +57,11 @@ class PowertrainParams:
 def holding_coefficients(design: Design) -> tuple[float, float, float]:
     """(p2, p1, p0) of P_hold = p2 T^2 + p1 |T| + p0 for one steering drive, T at the steering
     axis: the design's values, or derived from the loss model (copper loss at the motor torque
-    T / i_s, constant controller loss; no speed terms at standstill)."""
+    T / i_s, constant controller loss; no speed terms at standstill). The derived defaults use
+    the **drive** motor's coefficients ``motor_copper_loss_w_per_nm2`` and ``controller_loss_w``
+    for the steering motor [chosen: right for MORPHEUS, whose steering motor is also an EMRAX
+    228; a design with a different steering motor should give identified holding coefficients
+    (``wmds powertrain identify --experiment holding``)]."""
     pt = design.powertrain
     i_s = design.wheel_unit.steering.gear_ratio
     p2 = pt.steering_hold_p2_w_per_nm2
@@ -93,7 +99,8 @@ class EnergyResult(Signals):
     """Output of :func:`evaluate_energy` at the platform's recorded instants.
 
     Channels (W): ``p_total_w`` (terminal demand), ``p_drive_el_w``, ``p_steering_el_w``,
-    ``p_hexapod_el_w``, ``p_auxiliary_w``; per wheel ``p_drive{i}_el_w``, ``p_drive{i}_mech_w``,
+    ``p_hexapod_el_w``, ``p_auxiliary_w``; per wheel ``p_drive{i}_el_w`` (efficiency map plus
+    the controller's constant ``controller_loss_w``), ``p_drive{i}_mech_w``,
     ``p_steer{i}_mech_w``; mechanical split of the drive (hub) power ``p_drive_mech_w`` =
     ``p_wheel_inertia_w`` + ``p_resistance_w`` + ``p_long_slip_w`` + translational power, and
     ``p_body_w`` (sum of tyre force times contact velocity = rate of the body's kinetic energy),
@@ -102,11 +109,15 @@ class EnergyResult(Signals):
     ``current_a``, ``p_terminal_w``, ``p_internal_loss_w``, ``limited``.
 
     summary : dict
-        ``energy_kwh``, ``energy_per_hour_kwh``, ``mean_power_w``, ``peak_power_w``, ``min_soc``,
-        ``run_time_h``, ``energy_by_consumer_kwh`` {drive, steering, hexapod, auxiliaries},
-        ``peak_power_by_consumer_w``, ``recuperated_kwh``, ``losses_kwh`` (conversion losses of
-        drives, steering and hexapod plus the accumulator's internal loss),
-        ``losses_by_kind_kwh``, ``mechanical_kwh``, ``duration_s``, accumulator figures.
+        ``energy_kwh``, ``energy_per_hour_kwh`` (kWh per hour of the run, i.e. the mean power
+        in kW), ``mean_power_w``, ``peak_power_w``, ``min_soc``, ``run_time_h`` (from the
+        initial SoC to ``soc_empty``), ``energy_by_consumer_kwh`` {drive, steering, hexapod,
+        auxiliaries}, ``peak_power_by_consumer_w``, ``recuperated_kwh``, ``losses_kwh``
+        (conversion losses of drives, steering and hexapod plus the accumulator's internal
+        loss), ``losses_by_kind_kwh``, ``mechanical_kwh`` (with the steering split
+        ``steering_inertia``, ``steering_aligning`` and ``steering_bore_remainder``: the rest,
+        bore torque plus split error, as there is no bore-torque channel), ``duration_s``,
+        accumulator figures.
     accumulator : AccumulatorResult
     """
 
@@ -144,8 +155,8 @@ def evaluate_energy(design: Design, platform, *, mca=None, params: PowertrainPar
     emap = params.efficiency_map or EfficiencyMap.for_design(design)
     jw = params.wheel_inertia_kgm2
     if jw is None:
-        from wmds.platform._dynamics import EMRAX228_ROTOR_INERTIA_KGM2
-        jw = EMRAX228_ROTOR_INERTIA_KGM2 * gear ** 2 + 0.15
+        jw = getattr(platform, "summary", {}).get("wheel_inertia_kgm2") or wheel_inertia_kgm2(design)
+    p_idle = design.powertrain.controller_loss_w  # drive controller in operation: no efficiency, booked apart
     js = design.wheel_unit.steering.inertia_kgm2
     wpos = design.platform.wheel_positions_m()
     vpx, vpy, r = ch["v_p_x_mps"], ch["v_p_y_mps"], ch["yaw_rate_radps"]
@@ -157,7 +168,7 @@ def evaluate_energy(design: Design, platform, *, mca=None, params: PowertrainPar
     for i in (1, 2, 3):
         torque, omega = ch[f"torque{i}_nm"], ch[f"omega{i}_radps"]
         p_mech = torque * omega
-        p_el = emap.electric_power_w(omega * gear, torque / gear)
+        p_el = emap.electric_power_w(omega * gear, torque / gear) + p_idle
         ts, rate = ch[f"steer_torque{i}_nm"], ch[f"delta_rate{i}_radps"]
         ps_mech = ts * rate
         ps_el = ps_mech + holding_power_w(design, ts)
@@ -210,15 +221,18 @@ def evaluate_energy(design: Design, platform, *, mca=None, params: PowertrainPar
 
     energy = kwh(p_total)
     s_acc = accr.summary
-    # run time full to empty if the run repeated: usable nominal energy over the mean power drawn
-    # from the cells (terminal power plus internal loss)
+    # run time from the initial SoC down to soc_empty: the first crossing if the run gets there,
+    # else (the run repeated) the usable nominal energy over the mean power drawn from the cells
+    # (terminal power plus internal loss)
     chem_kw = (energy + s_acc["internal_loss_kwh"]) / (dur / 3600.0)
-    if s_acc["empty_at_s"] is not None:
-        run_time_h = s_acc["empty_at_s"] / 3600.0
-    elif chem_kw > 0:
-        run_time_h = acc.energy_wh / 1000.0 * (1.0 - params.soc_empty) / chem_kw
+    crossed = np.flatnonzero(accr["soc"] <= params.soc_empty)
+    usable = acc.soc_initial - params.soc_empty
+    if crossed.size:
+        run_time_h = float(t[crossed[0]]) / 3600.0
+    elif chem_kw > 0 and usable > 0:
+        run_time_h = acc.energy_wh / 1000.0 * usable / chem_kw
     else:
-        run_time_h = None  # the run did not discharge the accumulator
+        run_time_h = None  # the run did not discharge the accumulator (or it starts below soc_empty)
     by = {"drive": kwh(tot["drive_el"]), "steering": kwh(tot["steer_el"]), "hexapod": kwh(p_hex),
           "auxiliaries": kwh(p_aux)}
     losses = {
@@ -252,7 +266,12 @@ def evaluate_energy(design: Design, platform, *, mca=None, params: PowertrainPar
         "losses_by_kind_kwh": losses,
         "mechanical_kwh": {"drive": kwh(tot["drive_mech"]), "drive_motoring": kwh(np.maximum(tot["drive_mech"], 0)),
                            "drive_generating": kwh(np.minimum(tot["drive_mech"], 0)),
-                           "steering": kwh(tot["steer_mech"]), "hexapod": kwh(p_hex_mech)},
+                           "steering": kwh(tot["steer_mech"]), "steering_inertia": kwh(tot["steer_inertia"]),
+                           "steering_aligning": kwh(tot["steer_align"]),
+                           # no bore-torque channel: what the inertia and aligning parts leave
+                           "steering_bore_remainder": kwh(tot["steer_mech"] - tot["steer_inertia"]
+                                                          - tot["steer_align"]),
+                           "hexapod": kwh(p_hex_mech)},
         "accumulator_model": "ideal" if acc.ideal else "circuit",
         "min_voltage_v": s_acc["min_voltage_v"],
         "max_current_a": s_acc["max_current_a"],
@@ -260,8 +279,3 @@ def evaluate_energy(design: Design, platform, *, mca=None, params: PowertrainPar
         "unserved_kwh": s_acc["unserved_kwh"],
     }
     return EnergyResult(t, out, summary, accr)
-
-
-def loss_model(design: Design) -> MotorLossModel:
-    """The design's motor + controller loss model (the virtual prototype's truth)."""
-    return MotorLossModel.from_design(design)

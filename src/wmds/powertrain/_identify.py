@@ -73,12 +73,11 @@ def read_log(path: str | Path, experiment: str) -> dict[str, np.ndarray]:
 
 def rotating_mass_kg(design: Design, wheel_inertia_kgm2: float | None = None, radius_m: float | None = None) -> float:
     """Mass equivalent of the three wheels' rotational inertia, 3 J_w / R^2, kg (default J_w:
-    the platform's, 0.0421 i^2 + 0.15; default R: the design's tyre radius)."""
-    from wmds.platform._dynamics import EMRAX228_ROTOR_INERTIA_KGM2
+    the platform's, :func:`wmds.platform.wheel_inertia_kgm2`; default R: the design's tyre
+    radius)."""
+    from wmds.platform import wheel_inertia_kgm2 as platform_wheel_inertia
 
-    jw = wheel_inertia_kgm2
-    if jw is None:
-        jw = EMRAX228_ROTOR_INERTIA_KGM2 * design.wheel_unit.drive.gear_ratio ** 2 + 0.15
+    jw = platform_wheel_inertia(design) if wheel_inertia_kgm2 is None else wheel_inertia_kgm2
     r = design.wheel_unit.tyre.radius_m if radius_m is None else radius_m
     return 3.0 * jw / r ** 2
 
@@ -265,36 +264,46 @@ def run_acceleration(design: Design, *, matrix: tuple[tuple[float, float], ...] 
 
 
 def identify_efficiency_map(log: dict[str, np.ndarray], speed_radps, torque_nm, *, min_samples: int = 5,
-                            p_min_w: float = 50.0) -> tuple[EfficiencyMap, np.ndarray]:
-    """Efficiency map eta = sum P_mech / sum P_el of the motoring samples nearest each grid point.
+                            p_min_w: float = 50.0, idle_w: float = 0.0) -> tuple[EfficiencyMap, np.ndarray]:
+    """Efficiency map eta = sum w P_mech / sum w (P_el - P_idle) of the motoring samples around
+    each grid point.
 
-    Each sample (P_mech > ``p_min_w`` [chosen 50 W: below it the ratio is noise]) is assigned to
-    the nearest speed and nearest torque of the grid; cells with fewer than ``min_samples``
-    samples are not identified and take the value of the nearest identified cell (grid
-    distance) so that the map is complete. Generating operation is assumed symmetric.
+    Each sample (P_mech > ``p_min_w`` [chosen 50 W: below it the ratio is noise]) is spread over
+    the four grid points of its cell with bilinear weights w (the weights the map's
+    interpolation uses, so a sample counts most at its nearest grid point and the light-load
+    cells are not biased towards one side); grid points with a weight sum below
+    ``min_samples`` are not identified and take the value of the nearest identified point (grid
+    distance) so that the map is complete. ``idle_w``: the controller's constant idle power
+    (measured at standstill), subtracted from P_el because the energy model books it apart
+    (an idle loss is no efficiency; ``powertrain.controller_loss_w``). Generating operation is
+    assumed symmetric.
 
     Returns ``(map, identified)``, ``identified`` a boolean (ns, nt) mask.
     """
     s_ax, t_ax = np.asarray(speed_radps, float), np.asarray(torque_nm, float)
     w = np.abs(np.asarray(log["speed_radps"], float))
     tq = np.abs(np.asarray(log["torque_nm"], float))
-    pe = np.asarray(log["p_el_w"], float)
+    pe = np.asarray(log["p_el_w"], float) - idle_w
     pm = np.asarray(log["p_mech_w"], float) if "p_mech_w" in log else w * tq * np.sign(
         np.asarray(log["speed_radps"], float) * np.asarray(log["torque_nm"], float))
     ok = (pm > p_min_w) & (pe > 0)
 
-    def nearest(ax, x):
-        mid = 0.5 * (ax[1:] + ax[:-1])
-        return np.searchsorted(mid, x)
+    def cell(ax, x):  # lower grid index and fraction within the cell (clamped to the grid)
+        x = np.clip(x, ax[0], ax[-1])
+        k = np.clip(np.searchsorted(ax, x, side="right") - 1, 0, ax.size - 2)
+        return k, (x - ax[k]) / (ax[k + 1] - ax[k])
 
-    i, j = nearest(s_ax, w[ok]), nearest(t_ax, tq[ok])
+    (i, fi), (j, fj) = cell(s_ax, w[ok]), cell(t_ax, tq[ok])
     shape = (s_ax.size, t_ax.size)
     num = np.zeros(shape)
     den = np.zeros(shape)
-    cnt = np.zeros(shape, int)
-    np.add.at(num, (i, j), pm[ok])
-    np.add.at(den, (i, j), pe[ok])
-    np.add.at(cnt, (i, j), 1)
+    cnt = np.zeros(shape)
+    for di, wi in ((0, 1.0 - fi), (1, fi)):
+        for dj, wj in ((0, 1.0 - fj), (1, fj)):
+            wt = wi * wj
+            np.add.at(num, (i + di, j + dj), wt * pm[ok])
+            np.add.at(den, (i + di, j + dj), wt * pe[ok])
+            np.add.at(cnt, (i + di, j + dj), wt)
     identified = cnt >= min_samples
     if not identified.any():
         raise InputFileError("acceleration: no grid cell has enough motoring samples; check the log's units "

@@ -24,7 +24,8 @@ def latency_figure(design: Design, study: dict, params=None):
     study : dict
         Result of :func:`wmds.latency.latency_study` (or ``latency_summary_for_report``).
     params : LatencyParams, optional
-        The parameters of the study (default: as ``study["quick"]`` implies).
+        The parameters of the study (default: rebuilt from ``study["params"]``, so the worst
+        condition is redrawn with the settings it ran with).
 
     Returns
     -------
@@ -32,7 +33,10 @@ def latency_figure(design: Design, study: dict, params=None):
     """
     from wmds.latency import LatencyCondition, LatencyParams, indicator_times, run_condition
 
-    p = params or (LatencyParams.quick() if study.get("quick", True) else LatencyParams())
+    if params is None:
+        p = LatencyParams(**{k: tuple(v) if isinstance(v, list) else v for k, v in study["params"].items()})
+    else:
+        p = params
     run = run_condition(design, LatencyCondition(**study["worst_condition"]), p)
     e = run.entry
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11.5, 4.4), gridspec_kw={"width_ratios": [1.25, 1]})
@@ -69,11 +73,20 @@ def latency_figure(design: Design, study: dict, params=None):
     w = 0.27
     bx.bar(x - w, [r["electric_iacl50_s"] * 1e3 for r in rows], w, color="C2", label="electric car")
     bx.bar(x, [r["combustion_iacl50_s"] * 1e3 for r in rows], w, color="0.6", label="combustion car")
-    bx.bar(x + w, [(r["wmds_iacl50_s"] or 0.0) * 1e3 for r in rows], w, color="C0", label="WMDS (longitudinal)")
+    wmds_ms = [math.nan if r["wmds_iacl50_s"] is None else r["wmds_iacl50_s"] * 1e3 for r in rows]
+    bx.bar(x + w, wmds_ms, w, color="C0", label="WMDS (longitudinal)")
     xl = len(rows)
-    bx.bar(xl - w / 2, study["comparison"]["car_lateral_response_s"] * 1e3, w, color="C1", label="car lateral response")
-    bx.bar(xl + w / 2, study["worst_iacl50_s"] * 1e3, w, color="C3", label=f"WMDS worst case {study['worst_case']}")
+    # the car's own dynamics (yaw rate to steering), not like-for-like with the simulator's part
+    bx.bar(xl - w / 2, study["comparison"]["car_lateral_response_s"] * 1e3, w, color="C1",
+           label="car's own lateral dynamics (yaw rate to steering)")
+    worst = study["worst_iacl50_s"]
     lim = study["verdict"]["iacl50_limit_s"] * 1e3
+    if worst is None:  # not reached: no finite bar; mark it above the limit
+        bx.text(xl + w / 2, 1.3 * lim, f"WMDS {study['worst_case']}: not reached", color="C3", fontsize=7,
+                rotation=90, ha="center", va="bottom")
+    else:
+        bx.bar(xl + w / 2, worst * 1e3, w, color="C3",
+               label=f"WMDS worst case {study['worst_case']} (simulator's part)")
     bx.axhline(lim, color="k", lw=0.8, ls="--")
     bx.text(xl + 0.5, lim, f"limit {lim:.0f} ms", fontsize=7, ha="right", va="bottom")
     bx.set_xticks(list(x) + [xl], labels + ["lateral / worst"], rotation=25, ha="right", fontsize=7)

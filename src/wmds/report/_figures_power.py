@@ -15,15 +15,18 @@ _CONSUMERS = (("p_drive_el_w", "drives"), ("p_steering_el_w", "steering"), ("p_h
 
 
 def _smooth(x: np.ndarray, n: int) -> np.ndarray:
-    """Moving average over n samples (for readability of hour-long power traces)."""
+    """Centred moving average over n samples (for readability of hour-long power traces);
+    near the ends it averages over the samples there are (no zero padding, no dip)."""
     if n <= 1 or x.size <= n:
         return x
-    return np.convolve(x, np.ones(n) / n, mode="same")
+    k = np.ones(n)
+    return np.convolve(x, k, mode="same") / np.convolve(np.ones(x.size), k, mode="same")
 
 
 def energy_figure(energy, *, smooth_s: float = 1.0):
     """Power over time (total and per consumer, ``smooth_s`` moving average; the peak is
-    marked), energy by consumer (bars, recuperation as a negative bar), state of charge over
+    marked), energy by consumer (net bars that add up to the total; the drive bar is already
+    net of recuperation, which is stated in the title, not drawn again), state of charge over
     time. ``energy`` is ``wmds.powertrain.evaluate_energy``'s result. Returns the Figure."""
     t = energy.t_s
     dt = float(t[1] - t[0]) if t.size > 1 else 1.0
@@ -42,15 +45,16 @@ def energy_figure(energy, *, smooth_s: float = 1.0):
     ax_p.legend(fontsize=7, ncol=3)
     ax_p.grid(alpha=0.3)
     by = s["energy_by_consumer_kwh"]
-    names = list(by) + ["recuperated"]
-    vals = [by[k_] * 1e3 for k_ in by] + [-s["recuperated_kwh"] * 1e3]
-    ax_e.bar(names, vals, color=[f"C{j}" for j in range(len(by))] + ["0.5"])
+    names = list(by)
+    vals = [by[k_] * 1e3 for k_ in by]
+    ax_e.bar(names, vals, color=[f"C{j}" for j in range(len(by))])
     for x, v in enumerate(vals):
         ax_e.text(x, v, f"{v:.0f}", ha="center", va="bottom" if v >= 0 else "top", fontsize=7)
     ax_e.axhline(0, color="k", lw=0.6)
     ax_e.set_ylabel("energy / Wh")
     ax_e.set_title(f"{s['energy_kwh']:.3f} kWh in {s['duration_s'] / 60:.1f} min = "
-                   f"{s['energy_per_hour_kwh']:.2f} kWh/h", fontsize=9)
+                   f"{s['energy_per_hour_kwh']:.2f} kWh/h (net; {s['recuperated_kwh'] * 1e3:.0f} Wh recuperated)",
+                   fontsize=9)
     ax_s.plot(minutes, energy["soc"] * 100, color="C0")
     ax_s.set_xlabel("time / min")
     ax_s.set_ylabel("state of charge / %")

@@ -300,20 +300,25 @@ def _latency_section(design: Design) -> tuple[Section, dict[str, Any]]:
     lat = latency_summary_for_report(design)
     v = lat["verdict"]
     low = v["lower_limit"]
+
+    def ms(x: float | None, fmt: str = ".0f", unit: str = " ms") -> str:  # None: a step never reached
+        return "not reached" if x is None else f"{x * 1e3:{fmt}}{unit}"
+
     verdict = (
         f"Worst case {lat['worst_case']} ({CASE_DESCRIPTIONS.get(lat['worst_case'], '')}): IACL_50% "
-        f"{lat['worst_iacl50_s'] * 1e3:.0f} ms (limit {v['iacl50_limit_s'] * 1e3:.0f} ms, margin "
-        f"{v['iacl50_margin_s'] * 1e3:+.0f} ms), IACL_gain {lat['worst_iaclgain_s'] * 1e3:.0f} ms (limit "
-        f"{v['iaclgain_limit_s'] * 1e3:.0f} ms, margin {v['iaclgain_margin_s'] * 1e3:+.0f} ms): "
+        f"{ms(lat['worst_iacl50_s'])} (limit {v['iacl50_limit_s'] * 1e3:.0f} ms, margin "
+        f"{ms(v['iacl50_margin_s'], '+.0f')}), IACL_gain {ms(lat['worst_iaclgain_s'])} (limit "
+        f"{v['iaclgain_limit_s'] * 1e3:.0f} ms, margin {ms(v['iaclgain_margin_s'], '+.0f')}): "
         + ("passed" if v["pass"] else "FAILED")
-        + f". Lower limit: the fastest cue ({low['fastest_iaclgain_s'] * 1e3:.0f} ms) "
+        + f". Lower limit: the fastest cue ({ms(low['fastest_iaclgain_s'])}) "
         + (f"does not lead the visual cue ({low['visual_latency_s'] * 1e3:.0f} ms)." if low["pass"] else
-           f"leads the visual cue ({low['visual_latency_s'] * 1e3:.0f} ms) by {-low['margin_s'] * 1e3:.0f} ms: "
+           f"leads the visual cue ({low['visual_latency_s'] * 1e3:.0f} ms) by "
+           f"{ms(None if low['margin_s'] is None else -low['margin_s'])}: "
            "delay the motion command or speed up the image.")
     )
-    case_rows = [[c, CASE_DESCRIPTIONS.get(c, ""), f"{d['iacl50_max_s'] * 1e3:.0f}", f"{d['iaclgain_max_s'] * 1e3:.0f}"]
-                 for c, d in lat["per_case"].items()]
-    car_rows = [[r["condition"], f"{r['wmds_iacl50_s'] * 1e3:.0f}",
+    case_rows = [[c, CASE_DESCRIPTIONS.get(c, ""), ms(d["wmds_iacl50_max_s"], unit=""),
+                  ms(d["wmds_iaclgain_max_s"], unit="")] for c, d in lat["per_case"].items()]
+    car_rows = [[r["condition"], ms(r["wmds_iacl50_s"], unit=""),
                  f"{r['electric_iacl50_s'] * 1e3:.0f} ({r['electric_vehicle']})",
                  f"{r['combustion_iacl50_s'] * 1e3:.0f} ({r['combustion_vehicle']})"] for r in lat["comparison"]["rows"]]
     sec = Section(

@@ -41,9 +41,8 @@ from wmds._errors import ParameterError
 from wmds._io import atomic_write_text, json_default
 from wmds.design import G, Design
 from wmds.perception import direction_deviation, evaluate_vibration, weber_ratio
-from wmds.platform import PlatformParams
+from wmds.platform import wheel_inertia_kgm2 as platform_wheel_inertia_kgm2
 from wmds.platform._control import quasi_static_wheel_loads
-from wmds.platform._dynamics import EMRAX228_ROTOR_INERTIA_KGM2
 from wmds.surface import DEFAULT_PATH_SPACING_M, SurfaceField, iso8608_class, path_track_heights
 from wmds.surface._field import DEFAULT_OMEGA_MAX_RAD_M
 from wmds.tyre import MagicFormula, constant_torque_response
@@ -393,9 +392,7 @@ def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, acc
     tyre = tyre or MagicFormula.for_tyre(design.wheel_unit.tyre)
     pl, wu = design.platform, design.wheel_unit
     nw = wu.tyre.wheels_per_unit
-    jw = wheel_inertia_kgm2
-    if jw is None:
-        jw = PlatformParams().wheel_inertia_kgm2 or EMRAX228_ROTOR_INERTIA_KGM2 * wu.drive.gear_ratio ** 2 + 0.15
+    jw = platform_wheel_inertia_kgm2(design) if wheel_inertia_kgm2 is None else wheel_inertia_kgm2
     fz = np.asarray(forces_n, float)
     th = design.perception
     fs = pl.mass_kg * G / 3.0

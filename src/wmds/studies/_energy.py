@@ -32,7 +32,7 @@ def energy_study(
     design: Design,
     motion,
     *,
-    scale: float = 0.7,
+    scale: float = 1.0,
     session_h: float = SESSION_H_DEFAULT,
     record_every: int = 10,
     params: PowertrainParams | None = None,
@@ -45,8 +45,8 @@ def energy_study(
     design : Design
     motion : wmds.scenario.VehicleMotion
     scale : float
-        Motion scaling factor s (the energy criterion of the thesis is stated for unscaled
-        driving, s = 1).
+        Motion scaling factor s [chosen default 1: the energy criterion of the thesis is stated
+        for unscaled driving].
     session_h : float, h
         Required session length of the energy criterion [chosen 4 h].
     record_every : int
