@@ -41,7 +41,7 @@ def _identify(experiment: str, file: Path | None, virtual: bool, design, map_out
             res["true_p2_w_per_nm2"], res["true_p1_w_per_nm"], res["true_p0_w"] = holding_coefficients(design)
     else:
         log = log if log is not None else idf.run_acceleration(design)
-        # the grid (and, for --virtual, the truth) of the design's loss model
+        # the grid of the design's loss-model map (for --virtual also the reference: the loss model is the truth)
         grid = EfficiencyMap.for_design(design.model_copy(
             update={"powertrain": pt.model_copy(update={"efficiency_map": "loss-model"})}))
         # the controller's idle power is booked apart from the map (no efficiency): subtract it
@@ -53,7 +53,7 @@ def _identify(experiment: str, file: Path | None, virtual: bool, design, map_out
         if virtual:
             import numpy as np
             err = np.abs(emap.efficiency - grid.efficiency)[ok & (grid.torque_nm[None, :] >= 0.05 * grid.torque_nm[-1])]
-            res["max_abs_error_vs_true_above_5pct_torque"] = float(err.max()) if err.size else None
+            res["max_abs_error_vs_loss_model_map_above_5pct_torque"] = float(err.max()) if err.size else None
         if map_out is not None:
             emap.write_csv(map_out)
             res["map_file"] = str(map_out)

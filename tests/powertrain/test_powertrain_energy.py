@@ -60,7 +60,9 @@ def test_straight_acceleration_energy_balance(straight):
     # rest; central differences of J w^2/2 telescope, 0.1 %)
     rot_k = sum(0.5 * JW * res[f"omega{i}_radps"][k] ** 2 for i in (1, 2, 3))
     assert e["p_wheel_inertia_w"][: k + 1].sum() * dt == pytest.approx(rot_k, rel=1e-3)
-    assert rot_k == pytest.approx(rot, rel=0.03)  # = 3 J_w (v/R)^2/2 with ~1-2 % slip
+    # about 3 J_w (v/R)^2/2: w R_e = v (1 + kappa), R_e ~ 0.99 R and kappa ~ 1-2 %, so w is up
+    # to 3 % and w^2 up to 6 % above (v/R)^2
+    assert rot < rot_k < 1.08 * rot
     # slip dissipates: the integrated longitudinal and lateral slip powers are not negative
     # (pointwise they may be: the transient tyre stores and returns carcass energy)
     assert e["p_long_slip_w"].sum() * dt > 0 and e["p_lat_slip_w"].sum() * dt >= -1e-6
@@ -79,7 +81,7 @@ def test_whole_manoeuvre_resistance_and_recuperation(straight):
     assert e["p_resistance_w"].sum() * dt == pytest.approx(w_res, rel=0.01)
     for i in (1, 2, 3):
         p = e[f"p_drive{i}_mech_w"]
-        expect = (np.maximum(p, 0).sum() / eta + np.minimum(p, 0).sum() * eta) * dt + PT.controller_loss_w * res.t_s[-1]
+        expect = (np.maximum(p, 0).sum() / eta + np.minimum(p, 0).sum() * eta) * dt + PT.controller_loss_w * p.size * dt
         assert e[f"p_drive{i}_el_w"].sum() * dt == pytest.approx(expect, rel=1e-12)
     s = e.summary
     # braking recuperates: at least eta x (kinetic energy less resistance while braking) comes back

@@ -68,7 +68,7 @@ def test_efficiency_map_round_trip():
     across a cell there, but by up to 0.06 in the light-load / creeping cells left out)."""
     log = idf.run_acceleration(D, matrix=((1.2, 10.0), (3.0, 12.0), (7.2, 12.0)))
     true = EfficiencyMap.for_design(D)
-    emap, ok = idf.identify_efficiency_map(log, true.speed_radps, true.torque_nm)
+    emap, ok = idf.identify_efficiency_map(log, true.speed_radps, true.torque_nm, idle_w=D.powertrain.controller_loss_w)
     sel = ok & (true.torque_nm[None, :] >= 20.0) & (true.speed_radps[:, None] >= 40.0)
     assert sel.sum() >= 20
     np.testing.assert_allclose(emap.efficiency[sel], true.efficiency[sel], atol=0.01)

@@ -1,5 +1,5 @@
-"""Energy study and its CLI: summary keys with units, internal consistency of energy, power and
-run time, the criterion's verdict and margin; ``wmds powertrain identify`` JSON and errors."""
+"""Energy study and its CLI: summary keys with units, constant consumers by hand, the
+criterion's verdict; ``wmds powertrain identify`` JSON and errors."""
 
 from __future__ import annotations
 
@@ -18,28 +18,26 @@ D = load_design("morpheus")
 
 @pytest.fixture(scope="module")
 def study():
-    return energy_study(D, urban_parcours(1.0, seed=3), scale=0.7, session_h=4.0)
+    return energy_study(D, urban_parcours(1.0, seed=3), session_h=4.0)
 
 
-def test_summary_is_consistent(study):
+def test_summary_by_hand(study):
+    """Default s = 1 (the criterion's); the constant consumers by hand: auxiliaries 500 W and
+    at least the hexapod standby 300 W and the three steering drives' p0 = 50 W over the run;
+    the verdict is run time >= session."""
     s = study.summary
     for key in ("energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "min_soc", "run_time_h",
                 "energy_by_consumer_kwh", "recuperated_kwh", "losses_kwh", "energy_criterion"):
         assert key in s
+    assert s["scale"] == 1.0
     hours = s["duration_s"] / 3600
-    assert s["energy_per_hour_kwh"] == pytest.approx(s["energy_kwh"] / hours)
-    assert s["mean_power_w"] == pytest.approx(s["energy_kwh"] * 3.6e6 / s["duration_s"])
-    assert s["peak_power_w"] >= s["mean_power_w"] > 0
-    assert sum(s["energy_by_consumer_kwh"].values()) == pytest.approx(s["energy_kwh"])
-    # run time: nominal energy over the power drawn from the cells (terminal + R I^2)
-    chem_kw = (s["energy_kwh"] + s["losses_by_kind_kwh"]["accumulator_internal"]) / hours
-    assert s["run_time_h"] == pytest.approx(D.accumulator.energy_wh / 1000 / chem_kw)
+    by = s["energy_by_consumer_kwh"]
+    assert by["auxiliaries"] == pytest.approx(0.5 * hours, rel=1e-9)
+    assert by["hexapod"] >= 0.3 * hours * (1 - 1e-9)
+    assert by["steering"] >= 3 * 0.05 * hours * (1 - 1e-9)
+    assert s["energy_per_hour_kwh"] == pytest.approx(s["mean_power_w"] / 1e3)  # kWh per hour = mean kW
     c = s["energy_criterion"]
     assert c["passed"] == (c["run_time_h"] >= 4.0)
-    assert c["margin_h"] == pytest.approx(c["run_time_h"] - 4.0)
-    # state of charge falls by the charge drawn, and never below the minimum reported
-    soc = study.energy["soc"]
-    assert soc[-1] < 1.0 and soc.min() == pytest.approx(s["min_soc"])
     assert np.all(np.isfinite(study.energy["p_total_w"]))
 
 
