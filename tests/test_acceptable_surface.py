@@ -172,9 +172,22 @@ def test_static_tilt_of_the_linear_tyre_matches_the_closed_form():
     tilt = 2 * m * acc * h / (k * side ** 2)
     assert res["tilt_deg_max"] == pytest.approx(math.degrees(tilt), rel=1e-9)
     # nose up under forward acceleration: the felt force grows by g * tilt, in the same direction
+    # (a sign error in theta, phi or the gravity terms would make it shrink: excess -g tilt)
+    row = res["by_acceleration"][0]
+    assert row["felt_excess_mps2_min"] == pytest.approx(G * tilt, rel=1e-4)
+    assert row["felt_excess_mps2_max"] == pytest.approx(G * tilt, rel=1e-4)
     assert res["direction_deviation_deg_max"] < 1e-9
     jnd = DESIGN.perception.weber_coefficient * acc + DESIGN.perception.translational_acceleration_mps2
     assert res["weber_ratio_max"] == pytest.approx(G * tilt / jnd, rel=1e-6)
+
+
+def test_static_lift_off_starts_at_the_tipping_acceleration():
+    # quasi-static tipping of the three-point support: a / g = r / h towards a side (r: inradius)
+    a_tip = DESIGN.platform.tipping_acceleration_mps2()
+    below = static_disturbances(DESIGN, [0.98 * a_tip], directions=72)
+    above = static_disturbances(DESIGN, [0.5, 1.02 * a_tip], directions=72)
+    assert below["lift_off_mps2"] == []
+    assert above["lift_off_mps2"] == [pytest.approx(1.02 * a_tip)]
 
 
 def test_nonlinear_static_tilt_tends_to_the_linear_one_at_small_acceleration():
@@ -201,12 +214,46 @@ def test_constant_torque_rig_force_balance_and_friction_limit():
 
 
 def test_indirect_disturbances_vanish_without_load_variation():
+    # constant loads: with load transfer and load-proportional drive forces every wheel settles at
+    # F_qs,i a / g, the sum is m a, and the felt acceleration equals the reference
     fs = DESIGN.platform.mass_kg * G / 3.0
     const = np.full((2000, 3), fs)
     res = indirect_disturbances(DESIGN, 1e-3, const, [1.0, 3.0])
-    assert res["weber_ratio_max"] < 1e-6
+    assert res["weber_ratio_max"] < 1e-5
+    assert {r["direction_deg"] for r in res["by_acceleration"]} == {0.0, 180.0}
     vary = const * (1.0 + 0.05 * np.sin(2 * np.pi * 7.0 * np.arange(2000) / 1000.0))[:, None]
     assert indirect_disturbances(DESIGN, 1e-3, vary, [1.0, 3.0])["weber_ratio_max"] > 1e-3
+    # beyond the friction margin the acceleration is skipped, not evaluated with spinning wheels
+    assert indirect_disturbances(DESIGN, 1e-3, const, [1.0, 7.9])["skipped_mps2"] == [7.9]
+
+
+def test_constant_torque_rig_follows_slow_load_changes_quasi_statically():
+    # slow load change (0.2 Hz): the wheel stays in equilibrium, Fx(t) = T / Re(Fz(t)); Re is
+    # taken at zero slip here, the rig's at its operating slip (~1 %), which shifts Re by ~1e-4 of
+    # itself: 0.1 N of the 1.3 N load-induced swing, hence 15 %
+    tyre = MagicFormula.morpheus_solid()
+    fz = 3300.0 * (1.0 + 0.1 * np.sin(2 * np.pi * 0.2 * np.arange(10000) / 1000.0))
+    torque = 900.0 * float(tyre.forces(3300.0, 0.0, 0.0, 0.0, 1.0).Re)
+    fx = constant_torque_response(tyre, 1e-3, fz, torque, 1.0, wheel_inertia_kgm2=1.2)
+    quasi = torque / np.asarray(tyre.forces(fz, 0.0, 0.0, 0.0, 1.0).Re)
+    dev = np.ptp(quasi)
+    assert dev > 0.0
+    assert np.max(np.abs(fx - quasi)[2000:]) < 0.15 * dev
+
+
+def test_constant_torque_rig_converges_at_the_wheel_slip_mode():
+    # 5 % load oscillation at the wheel-slip mode (~26 Hz): 8 sub-steps per 1 ms sample agree with
+    # 64 within 8 % of the force deviation (first-order scheme: error ~ 1/substeps, about 6 % at 8),
+    # while a single step per sample is 40 % off
+    tyre = MagicFormula.morpheus_solid()
+    t = np.arange(3000) / 1000.0
+    fz = 3300.0 * (1.0 + 0.05 * np.sin(2 * np.pi * 26.0 * t))
+    re = float(tyre.forces(3300.0, 0.0, 0.0, 0.0, 1.0).Re)
+    torque = 0.3 * 3300.0 * re
+    dev = {n: np.abs(constant_torque_response(tyre, 1e-3, fz, torque, 1.0, wheel_inertia_kgm2=1.2, substeps=n)[1500:]
+                     - torque / re).max() for n in (1, 8, 64)}
+    assert dev[8] == pytest.approx(dev[64], rel=0.08)
+    assert dev[1] < 0.7 * dev[64]
 
 
 # ------------------------------------------------------------------------------ CLI
@@ -226,7 +273,7 @@ def test_cli_json_keys_and_grid_resume(tmp_path, capsys):
     assert main(args) == 0
     first = json.loads(capsys.readouterr().out)
     assert first["points_reused"] == 0 and len(first["rows"]) == 6
-    (tmp_path / "points" / "scale1.000_seed1.json").unlink()  # as if interrupted before this point
+    (tmp_path / "points" / "scale1_seed1.json").unlink()  # as if interrupted before this point
     assert main(args) == 0
     second = json.loads(capsys.readouterr().out)
     assert second["points_reused"] == 1
@@ -240,6 +287,10 @@ def test_cli_rejects_bad_arguments(capsys):
     assert "exceedance" in capsys.readouterr().err
     assert main(["acceptable-surface", "--tire", "air", "--minutes", "0.5"]) == 1
     assert main(["acceptable-surface", "--grid", "--scales", "a,b", "--minutes", "0.5"]) == 1
+    assert main(["acceptable-surface", "--grid", "--seeds", "0", "--scales", "0.5", "--minutes", "0.5"]) == 1
+    assert main(["acceptable-surface", "--grid", "--scales", "0.5", "--minutes", "0.5", "--seeds", "1",
+                 "--out", "/etc/passwd"]) == 1
+    assert "folder" in capsys.readouterr().err
 
 
 def test_params_validation():

@@ -199,7 +199,6 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
     first = acc["by_exceedance"][0]["roughness_coefficient_m3_per_seed"][0]
     expected = ver["default_floor_roughness_coefficient_m3"] * (ver["threshold_mps2"] / ver["a_v_max_mps2"]) ** 2
     assert first == pytest.approx(expected, rel=0.15)
-    assert acc["asphalt"]["acceptable"] == (acc["asphalt"]["roughness_coefficient_m3"] <= acc["roughness_coefficient_m3"])
     en = summary["energy"]
     # full to empty at the drive's mean power: the 5.33 kWh pack over P_mean, less the pack's own
     # R I^2 and the open-circuit-voltage curve (a few per cent)

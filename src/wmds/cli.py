@@ -562,14 +562,16 @@ def _parse_floats(text: str, option: str) -> list[float]:
 def acceptable_surface_cmd(
     design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus-vd2019",
     tire: Annotated[str, typer.Option(help="'solid' (nonlinear solid tyre) or 'linear' (exact in one run).")] = "solid",
-    scale: Annotated[float, typer.Option(help="Motion scaling factor s.")] = 0.7,
-    exceed: Annotated[str, typer.Option(help="Allowed share(s) of time with a_v above 0.015 m/s^2, e.g. 0 or 0,0.1,0.5.")] = "0",
+    scale: Annotated[float, typer.Option(help="Motion scaling factor s (--grid: use --scales).")] = 0.7,
+    exceed: Annotated[str, typer.Option(help="Allowed share(s) of time with a_v above 0.015 m/s^2, e.g. 0 or 0,0.1,0.5 "
+                                             "(--grid: always 0, 0.1, 0.5).")] = "0",
     minutes: Annotated[float, typer.Option(help="Length of the urban parcours, min.")] = 60.0,
     seeds: Annotated[int, typer.Option(help="Floor realisations (median and range).")] = 3,
     scenario_seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
     grid: Annotated[bool, typer.Option("--grid", help="Sweep --scales and exceedances 0, 10, 50 %.")] = False,
     scales: Annotated[str, typer.Option(help="Scaling factors of --grid.")] = "0.5,0.6,0.7,0.8,0.9,1.0",
-    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Folder for the grid's finished points, table and figure.")] = None,
+    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Folder for the result (acceptable_surface.json); with "
+                                                                  "--grid also the finished points, table and figure.")] = None,
     as_json: JsonOpt = False,
 ) -> None:
     """The roughest floor whose vibration the driver does not perceive (05-vertical.md)."""
@@ -596,12 +598,18 @@ def acceptable_surface_cmd(
         else:
             result = acceptable_surface(d, scale=scale, exceedance=exceedances, minutes=minutes, seeds=seeds,
                                         scenario_seed=scenario_seed, params=params, progress=progress)
+    if out_dir is not None and not grid:
+        with atomic_path(out_dir / "acceptable_surface.json") as tmp:
+            tmp.write_text(json.dumps(result, indent=2, default=json_default))
     if grid and out_dir is not None:
         import pandas as pd
 
         from wmds.report import _figures as figures
 
-        table = pd.DataFrame([{k: v for k, v in r.items() if not isinstance(v, list)} for r in result["rows"]])
+        table = pd.DataFrame([{**{k: v for k, v in r.items() if not isinstance(v, list)},
+                               "roughness_coefficient_m3_min": r["roughness_coefficient_m3_range"][0],
+                               "roughness_coefficient_m3_max": r["roughness_coefficient_m3_range"][1]}
+                              for r in result["rows"]])
         with atomic_path(out_dir / "acceptable_surface.csv") as tmp:
             table.to_csv(tmp, index=False)
         fig = figures.acceptable_roughness_vs_scale(result)

@@ -179,7 +179,7 @@ def acceptable_roughness_vs_scale(grid: dict):
         ax.fill_between(s, lo, hi, color=f"C{k}", alpha=0.2, lw=0)
     ax.axhline(grid["asphalt_roughness_coefficient_m3"] * 1e6, color="0.3", ls="--", lw=1,
                label="asphalt (2 mm depth gauge)")
-    ax.axhline(surface.class_roughness("A", "upper", waviness=2.0) * 1e6, color="0.6", ls=":", lw=1,
+    ax.axhline(surface.class_roughness("A", "upper", waviness=grid.get("waviness", 2.0)) * 1e6, color="0.6", ls=":", lw=1,
                label="ISO 8608 class A/B limit")
     ax.set_xlabel("motion scaling factor s")
     ax.set_ylabel("acceptable roughness coefficient, cm³")
@@ -209,7 +209,7 @@ def vertical_overview(t_s: np.ndarray, a_v: np.ndarray, threshold: float, psd: d
     if top > 0:
         ax2.set_ylim(top * 1e-7, top * 3.0)
     ax2.set_xlabel("frequency, Hz")
-    ax2.set_ylabel("weighted PSD, (m/s²)²/Hz")
+    ax2.set_ylabel("weighted PSD, (m/s²)²/Hz; pitch, roll (rad/s²)²/Hz")
     ax2.set_xlim(0.5, 100)
     ax2.grid(True, which="both", alpha=0.3)
     ax2.legend(fontsize=8)

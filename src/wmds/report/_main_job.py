@@ -24,11 +24,12 @@ from wmds.studies import (
     acceptable_surface,
     floor_excitation,
     floor_overview,
-    head_vibration,
     horizontal_run,
+    running_total_vibration,
+    vertical_response,
 )
 from wmds.studies._acceptable import vertical_params
-from wmds.vertical import floor_state, modes, simulate_vertical
+from wmds.vertical import modes
 
 #: The urban drive of the report's horizontal section [chosen]: short enough for a quick run.
 HORIZONTAL_MINUTES = 3.0
@@ -36,6 +37,8 @@ HORIZONTAL_SCALE = 0.7
 
 #: Floor seeds of the report's acceptable-floor estimate [chosen]: 3, for a median and a spread.
 VERTICAL_SEEDS = 3
+#: Record of tyre loads for the report's indirect disturbances [chosen]: 1 min keeps `wmds run` quick.
+REPORT_DISTURBANCE_MINUTES = 1.0
 
 
 def _design_section(design: Design) -> Section:
@@ -172,15 +175,13 @@ def _horizontal_section(design: Design, seed: int):
 def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, dict[str, Any]]:
     from scipy import signal
 
-    params = AcceptableSurfaceParams()
+    params = AcceptableSurfaceParams(disturbance_minutes=REPORT_DISTURBANCE_MINUTES)
     vp = vertical_params(design, params.tire)
     pl = run.platform
     exc = floor_excitation(design, motion.t_s, pl.t_s, pl["x_m"], pl["y_m"], pl["psi_rad"], seed=seed, params=params)
     phi = DEFAULT_FLOOR_ROUGHNESS_M3
-    a_v, _ = head_vibration(vp, exc, phi, tau_s=params.tau_s)
-    k = math.sqrt(phi)
-    res = simulate_vertical(vp, exc.t_s, exc.h_m * k, exc.h_dot_mps * k,
-                            initial_state=floor_state(vp, exc.h_m[0] * k, exc.h_dot_mps[0] * k))
+    res = vertical_response(vp, exc, phi)
+    a_v = running_total_vibration(res, tau_s=params.tau_s)
     fs = 1.0 / float(motion.t_s[1] - motion.t_s[0])
     psd = {}
     for name, ch, w in (("z at the head (Wk)", "head_a_z_mps2", "Wk"), ("pitch (We), rad/s²", "pitch_acc_radps2", "We"),
@@ -221,13 +222,13 @@ def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, 
             "allowed share of the time (bracket and bisect in log roughness, nonlinear tyre), median and range "
             f"over {VERTICAL_SEEDS} floor realisations. This is a quick estimate on the short drive; the study "
             "proper is <code>wmds acceptable-surface --minutes 60 --seeds 5</code> and its <code>--grid</code> "
-            "over scaling factors (docs/vertical.md).",
+            "over scaling factors (docs/acceptable-surface.md).",
             f"On the 0 % floor: Weber ratio of floor-induced drive-force variations up to "
             f"{acc['weber_ratio_max']:.3g} (1-7 m/s^2, isolated wheel at constant torque); static tilt on the "
             f"tyres under sustained acceleration up to {acc['tilt_deg_max']:.3g} deg, direction error up to "
             f"{acc['direction_deviation_deg_max']:.3g} deg (JND 6 deg).",
         ],
-        tables=[Table("Acceptable floor (s = 0.7)", ["allowed time above threshold", "roughness, cm^3 (median)",
+        tables=[Table(f"Acceptable floor (s = {acc['scale']:g})", ["allowed time above threshold", "roughness, cm^3 (median)",
                                                      "range, cm^3", "depth gauge 4 m, mm", "ISO 8608 class"], rows),
                 Table("Modes of the linearised model", ["mode", "natural frequency", "damping ratio"], modes_rows)],
         figures=[

@@ -9,8 +9,10 @@ from wmds.studies._acceptable import (
     floor_excitation,
     head_vibration,
     indirect_disturbances,
+    running_total_vibration,
     search_roughness,
     static_disturbances,
+    vertical_response,
 )
 from wmds.studies._horizontal import HorizontalRun, horizontal_run
 from wmds.studies._floor import (
@@ -29,8 +31,10 @@ __all__ = [
     "floor_excitation",
     "head_vibration",
     "indirect_disturbances",
+    "running_total_vibration",
     "search_roughness",
     "static_disturbances",
+    "vertical_response",
     "DEFAULT_FLOOR_ROUGHNESS_M3",
     "DEFAULT_FLOOR_WAVINESS",
     "FloorOverview",

@@ -27,6 +27,7 @@ acceleration: magnitude and direction error).
 from __future__ import annotations
 
 import functools
+import hashlib
 import json
 import math
 import time
@@ -37,7 +38,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from wmds._errors import ParameterError
+from wmds._errors import InputFileError, ParameterError
 from wmds._io import atomic_write_text, json_default
 from wmds.design import G, Design
 from wmds.perception import direction_deviation, evaluate_vibration, weber_ratio
@@ -88,7 +89,8 @@ class AcceptableSurfaceParams:
         Rolling speed of the isolated wheel [chosen 1.0, about the mean platform speed of the
         urban drive at s = 0.7].
     disturbance_minutes : float, min
-        Length of the record of tyre loads used for the indirect disturbances [chosen 5].
+        Length of the record of tyre loads used for the indirect disturbances [chosen 2: each
+        minute costs about 3 s (7 accelerations, 2 directions, 3 wheels, 8 sub-steps)].
     static_directions : int
         Directions of the sustained acceleration checked for the static disturbances [chosen 72,
         every 5 deg].
@@ -105,7 +107,7 @@ class AcceptableSurfaceParams:
     tau_s: float = 1.0
     disturbance_accelerations_mps2: tuple[float, ...] = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0)
     disturbance_speed_mps: float = 1.0
-    disturbance_minutes: float = 5.0
+    disturbance_minutes: float = 2.0
     static_directions: int = 72
 
     def __post_init__(self) -> None:
@@ -175,6 +177,22 @@ def floor_excitation(design: Design, t_s: np.ndarray, pose_t_s: np.ndarray, x_m:
     return FloorExcitation(t, h, hd, seed)
 
 
+def vertical_response(vp: VerticalParams, exc: FloorExcitation, roughness_m3: float):
+    """The vertical model on the floor of roughness ``roughness_m3`` (the unit floor times
+    sqrt(Phi)), starting at rest on it (:func:`wmds.vertical.floor_state`): a VerticalResult."""
+    k = math.sqrt(roughness_m3)
+    h, hd = exc.h_m * k, exc.h_dot_mps * k
+    return simulate_vertical(vp, exc.t_s, h, hd, initial_state=floor_state(vp, h[0], hd[0]))
+
+
+def running_total_vibration(res, *, tau_s: float = 1.0) -> np.ndarray:
+    """a_v(t), m/s^2: the running total vibration value at the head of a VerticalResult: z with
+    Wk, pitch and roll with We and the factors 0.40 and 0.63 m/rad (ISO 2631-1)."""
+    ev = evaluate_vibration(res.t_s, {"z": res["head_a_z_mps2"], "pitch": res["pitch_acc_radps2"],
+                                      "roll": res["roll_acc_radps2"]}, tau_s=tau_s)
+    return np.asarray(ev.running_total_vibration_value_mps2)
+
+
 def head_vibration(vp: VerticalParams, exc: FloorExcitation, roughness_m3: float, *, tau_s: float = 1.0,
                    keep_forces: bool = False):
     """Simulate the vertical model on the floor of roughness ``roughness_m3``.
@@ -182,13 +200,9 @@ def head_vibration(vp: VerticalParams, exc: FloorExcitation, roughness_m3: float
     Returns ``(a_v, forces)``: the running total vibration value at the head (m/s^2, per sample)
     and, if ``keep_forces``, the tyre forces (n, 3) in N.
     """
-    k = math.sqrt(roughness_m3)
-    h, hd = exc.h_m * k, exc.h_dot_mps * k
-    res = simulate_vertical(vp, exc.t_s, h, hd, initial_state=floor_state(vp, h[0], hd[0]))
-    ev = evaluate_vibration(exc.t_s, {"z": res["head_a_z_mps2"], "pitch": res["pitch_acc_radps2"],
-                                      "roll": res["roll_acc_radps2"]}, tau_s=tau_s)
+    res = vertical_response(vp, exc, roughness_m3)
     forces = np.column_stack([res[f"f{i}_n"] for i in (1, 2, 3)]) if keep_forces else None
-    return np.asarray(ev.running_total_vibration_value_mps2), forces
+    return running_total_vibration(res, tau_s=tau_s), forces
 
 
 def exceedance_level(a_v: np.ndarray, exceedance: float) -> float:
@@ -326,8 +340,10 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
     the specific force felt in the tilted body is (a_x - g theta, a_y + g phi) (small angles).
 
     Returns maxima over the directions per acceleration and overall: ``tilt_deg_max``,
-    ``direction_deviation_deg_max``, ``weber_ratio_max`` and ``by_acceleration``; wheels that would
-    lift off are reported under ``lift_off`` (no tilt computed there).
+    ``direction_deviation_deg_max``, ``weber_ratio_max`` and ``by_acceleration`` (also the range of
+    |felt| - |a|, positive where the tilt adds to the cue); accelerations at which a wheel's
+    quasi-static load vanishes in some direction (tipping, a/g >= r/h) are listed under
+    ``lift_off_mps2`` and those directions left out.
     """
     vp = vertical_params(design, tire)
     w = np.asarray(vp.wheel_positions_m, float)
@@ -342,11 +358,13 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
         ax, ay = a * np.cos(beta), a * np.sin(beta)
         loads = quasi_static_wheel_loads(w, vp.mass_kg, design.platform.cog_height_m, ax, ay, g=vp.g)
         target = f_static + (loads - fs) / vp.rolling_factor  # F(delta_s + Delta) in the static law
+        # invert F(x) = c1 x^2 + c2 x (x >= 0), continued as c2 x below zero (as the vertical kernel)
         if vp.c1_npm2 > 0.0:
-            d_tot = (-vp.c2_npm + np.sqrt(np.maximum(vp.c2_npm ** 2 + 4.0 * vp.c1_npm2 * target, 0.0))) / (2.0 * vp.c1_npm2)
+            root = (-vp.c2_npm + np.sqrt(np.maximum(vp.c2_npm ** 2 + 4.0 * vp.c1_npm2 * target, 0.0))) / (2.0 * vp.c1_npm2)
+            d_tot = np.where(target >= 0.0, root, target / vp.c2_npm)
         else:
             d_tot = target / vp.c2_npm
-        ok = (loads > 0.0).all(axis=1) & (target > 0.0).all(axis=1)
+        ok = (loads > 0.0).all(axis=1)  # a wheel lifts off where its quasi-static load vanishes
         if not ok.all():
             lift.append(float(a))
         delta = d_tot - ds
@@ -358,9 +376,11 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
         dev = np.degrees(direction_deviation(felt, demand))[ok]
         wr = np.asarray(weber_ratio(felt, demand, weber_coefficient=th.weber_coefficient,
                                     absolute_threshold_mps2=th.translational_acceleration_mps2, vectors=True))[ok]
+        excess = (np.hypot(felt[:, 0], felt[:, 1]) - a)[ok]
         if tilt.size:
             rows.append({"acceleration_mps2": float(a), "tilt_deg_max": float(tilt.max()),
-                         "direction_deviation_deg_max": float(dev.max()), "weber_ratio_max": float(wr.max())})
+                         "direction_deviation_deg_max": float(dev.max()), "weber_ratio_max": float(wr.max()),
+                         "felt_excess_mps2_max": float(excess.max()), "felt_excess_mps2_min": float(excess.min())})
     if not rows:
         raise ParameterError("every checked acceleration lifts a wheel off: no static disturbance to evaluate")
     return {
@@ -374,20 +394,23 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
 
 
 def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, accelerations_mps2: Sequence[float],
-                          *, speed_mps: float = 1.0, tyre: MagicFormula | None = None,
-                          wheel_inertia_kgm2: float | None = None) -> dict:
-    """Weber ratios of the longitudinal acceleration when the floor makes the tyre loads vary.
+                          *, speed_mps: float = 1.0, directions_rad: Sequence[float] = (0.0, math.pi),
+                          tyre: MagicFormula | None = None, wheel_inertia_kgm2: float | None = None) -> dict:
+    """Weber ratios of the drive acceleration when the floor makes the tyre loads vary.
 
-    Each wheel unit is an isolated wheel (:func:`wmds.tyre.constant_torque_response`) held at
-    the constant drive torque that gives the platform the reference acceleration a_ref on the
-    mean load (T = m a_ref Re / 3 per unit), loaded with its simulated tyre force F_i(t). The
-    felt acceleration is sum F_x,i(t) / m; its Weber ratio against a_ref (perception thresholds
-    of the design) is taken at every sample.
+    For a reference acceleration a in direction beta (platform frame P) the quasi-static wheel
+    loads F_qs,i(a) carry the load transfer through the CoG height; the motion controller
+    distributes the drive force in proportion to load (04-platform.md), so wheel unit i pushes
+    F_qs,i a / g. Each unit is an isolated wheel (:func:`wmds.tyre.constant_torque_response`)
+    steered along beta and held at the torque that gives that force, T_i = F_qs,i (a / g) Re_i,
+    with its load F_qs,i + (F_i(t) - F_s): the simulated floor-induced variation on top. The
+    felt acceleration is sum F_x,i(t) / m; its Weber ratio against a (perception thresholds of
+    the design) is taken at every sample.
 
-    Returns ``weber_ratio_max``, ``weber_ratio_q95_max`` and per acceleration the 50 % / 95 %
-    quantiles and maximum. Accelerations whose force per wheel unit reaches 95 % of the tyres'
-    static friction mu F_s are skipped (the wheel would spin up on the first load dip; the margin
-    is [chosen]).
+    Returns ``weber_ratio_max``, ``weber_ratio_q95_max`` and per acceleration and direction the
+    50 % / 95 % quantiles and maximum. Accelerations with a / g >= 95 % of the tyres' friction
+    (the wheels would spin up on the first load dip; the margin is [chosen]) or at which a
+    wheel lifts off are skipped and listed under ``skipped_mps2``.
     """
     tyre = tyre or MagicFormula.for_tyre(design.wheel_unit.tyre)
     pl, wu = design.platform, design.wheel_unit
@@ -396,29 +419,37 @@ def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, acc
     fz = np.asarray(forces_n, float)
     th = design.perception
     fs = pl.mass_kg * G / 3.0
-    re = float(tyre.forces(fs / nw, 0.0, 0.0, 0.0, speed_mps).Re)
-    rows = []
+    w = pl.wheel_positions_m()
+    rows, skipped = [], []
     for a in accelerations_mps2:
-        fx_unit = pl.mass_kg * a / 3.0
-        if fx_unit >= 0.95 * wu.tyre.peak_friction * fs:
+        if a / G >= 0.95 * wu.tyre.peak_friction:
+            skipped.append(float(a))
             continue
-        torque = fx_unit / nw * re
-        total = np.zeros(fz.shape[0])
-        for i in range(3):
-            total += nw * constant_torque_response(tyre, dt_s, fz[:, i] / nw, torque, speed_mps,
-                                                   wheel_inertia_kgm2=jw / nw)
-        felt = total / pl.mass_kg
-        wr = np.asarray(weber_ratio(felt, a, weber_coefficient=th.weber_coefficient,
-                                    absolute_threshold_mps2=th.translational_acceleration_mps2))
-        rows.append({"acceleration_mps2": float(a), "weber_ratio_q50": float(np.quantile(wr, 0.5)),
-                     "weber_ratio_q95": float(np.quantile(wr, 0.95)), "weber_ratio_max": float(wr.max())})
+        for beta in directions_rad:
+            qs = quasi_static_wheel_loads(w, pl.mass_kg, pl.cog_height_m, a * math.cos(beta), a * math.sin(beta))
+            if np.any(qs <= 0.0) or np.any(qs[None, :] + fz - fs <= 0.0):
+                skipped.append(float(a))
+                continue
+            total = np.zeros(fz.shape[0])
+            for i in range(3):
+                re = float(tyre.forces(qs[i] / nw, 0.0, 0.0, 0.0, speed_mps).Re)
+                torque = qs[i] * a / G / nw * re
+                total += nw * constant_torque_response(tyre, dt_s, (qs[i] + fz[:, i] - fs) / nw, torque, speed_mps,
+                                                       wheel_inertia_kgm2=jw / nw)
+            felt = total / pl.mass_kg
+            wr = np.asarray(weber_ratio(felt, a, weber_coefficient=th.weber_coefficient,
+                                        absolute_threshold_mps2=th.translational_acceleration_mps2))
+            rows.append({"acceleration_mps2": float(a), "direction_deg": math.degrees(beta),
+                         "weber_ratio_q50": float(np.quantile(wr, 0.5)),
+                         "weber_ratio_q95": float(np.quantile(wr, 0.95)), "weber_ratio_max": float(wr.max())})
     if not rows:
-        raise ParameterError("every reference acceleration is beyond the tyres' friction")
+        raise ParameterError("every reference acceleration is beyond the tyres' friction or lifts a wheel")
     return {
         "weber_ratio_max": max(r["weber_ratio_max"] for r in rows),
         "weber_ratio_q95_max": max(r["weber_ratio_q95"] for r in rows),
         "speed_mps": speed_mps,
         "by_acceleration": rows,
+        "skipped_mps2": sorted(set(skipped)),
     }
 
 
@@ -634,12 +665,22 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
             raise ParameterError(f"scale {s!r}: must be in (0, 2]")
     if not (0.0 < minutes <= 600.0):
         raise ParameterError(f"minutes {minutes!r}: must be in (0, 600]")
+    if not (isinstance(seeds, int) and 1 <= seeds <= 1000):
+        raise ParameterError(f"seeds {seeds!r}: give 1 ... 1000 floor realisations")
+    if len(set(round(s, 6) for s in scs)) != len(scs):
+        raise ParameterError(f"scales {scs}: give each scaling factor once")
     folder = None
     if out_dir is not None:
         folder = Path(out_dir) / "points"
-        folder.mkdir(parents=True, exist_ok=True)
-    settings = {"design": design.name, "tire": p.tire, "minutes": minutes, "scenario_seed": scenario_seed,
-                "exceedances": es, "params": repr(p)}
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputFileError(f"--out {out_dir}: cannot create the folder for the grid's points ({exc.strerror})") from None
+    # a finished point is reused only for the same design (its whole content), tyre, scenario,
+    # exceedances and settings; the exact scale is part of each point's key
+    design_hash = hashlib.sha256(design.model_dump_json().encode()).hexdigest()[:16]
+    settings = {"design": design.name, "design_sha256": design_hash, "tire": p.tire, "minutes": minutes,
+                "scenario_seed": scenario_seed, "exceedances": es, "params": repr(p)}
     motion = None
     vp = vertical_params(design, p.tire)
     relation = _relation(p.waviness)
@@ -651,10 +692,11 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
         traj = None
         for j in range(seeds):
             seed = floor_seed0 + j
-            path = None if folder is None else folder / f"scale{s:.3f}_seed{seed}.json"
+            path = None if folder is None else folder / f"scale{s:.6g}_seed{seed}.json"
+            key = {**settings, "scale": s, "seed": seed}
             if path is not None and path.exists():
                 saved = json.loads(path.read_text())
-                if saved.get("settings") == settings:
+                if saved.get("settings") == key:
                     points.append(saved["point"])
                     reused += 1
                     done += 1
@@ -667,13 +709,14 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
                 traj = _trajectory(design, motion, s, p)[1]
             point = _seed_point(design, vp, motion, traj, seed, es, p, None)
             if path is not None:
-                atomic_write_text(path, json.dumps({"settings": settings, "point": point}, default=json_default))
+                atomic_write_text(path, json.dumps({"settings": key, "point": point}, default=json_default))
             points.append(point)
             done += 1
             if progress is not None:
                 progress(f"s = {s:g}: seed {seed} done", done / total)
         for e in es:
             rows.append({"scale": s, **_summarise(points, e, relation)})
-    return {"design": design.name, "tire": p.tire, "minutes": minutes, "seeds": seeds, "scales": scs,
+    return {"design": design.name, "tire": p.tire, "waviness": p.waviness, "minutes": minutes, "seeds": seeds,
+            "scales": scs,
             "exceedances": es, "rows": rows, "points_reused": reused,
             "asphalt_roughness_coefficient_m3": float(relation.roughness(ASPHALT_DEPTH_GAUGE_M))}

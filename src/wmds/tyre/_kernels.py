@@ -419,23 +419,28 @@ def relaxed_slip_run(u0, v0, vsx, vsy, vx, sigma_x, sigma_y, dt, kappa_max, tan_
 
 @njit(cache=True)
 def constant_torque_run(p, fz, torque, speed, dt, inertia, omega0, u0, sigma_min, kappa_max,
-                        fx_out):  # pragma: no cover - jitted
+                        fx_out, substeps=1):  # pragma: no cover - jitted
     """Wheel with inertia ``inertia`` driven by ``torque`` on a surface moving at ``speed`` > 0.
 
-    Per step: Magic Formula at the relaxed slip u / sigma_x (sigma_x of the previous step) and
-    the load ``fz[k]``; wheel spin J omega' = T - Fx Re (semi-implicit: omega first, then the
-    contact-patch deflection from du/dt = -(V - omega Re) - V u / sigma_x, exact step).
-    Writes Fx (N) to ``fx_out``; returns the final (omega, u).
+    Per sub-step (``substeps`` per sample of ``fz``, the load held): Magic Formula at the relaxed
+    slip u / sigma_x (sigma_x of the previous sub-step) and the load; wheel spin
+    J omega' = T - Fx Re (semi-implicit: omega first, then the contact-patch deflection from
+    du/dt = -(V - omega Re) - V u / sigma_x, exact step). Writes the sample's mean Fx (N) to
+    ``fx_out``; returns the final (omega, u).
     """
     omega = omega0
     u = u0
+    h = dt / substeps
     sx = max(_mf52_jit(p, fz[0], 0.0, 0.0, 0.0, speed)[7], sigma_min)
     for k in range(fz.shape[0]):
-        r = _mf52_jit(p, fz[k], u / sx, 0.0, 0.0, speed)
-        fx = r[0]
-        re = r[9]
-        sx = max(r[7], sigma_min)
-        fx_out[k] = fx
-        omega += dt * (torque - fx * re) / inertia
-        u = _relax_one(u, speed - omega * re, speed, sx, dt, kappa_max * sx)
+        acc = 0.0
+        for _ in range(substeps):
+            r = _mf52_jit(p, fz[k], u / sx, 0.0, 0.0, speed)
+            fx = r[0]
+            re = r[9]
+            sx = max(r[7], sigma_min)
+            acc += fx
+            omega += h * (torque - fx * re) / inertia
+            u = _relax_one(u, speed - omega * re, speed, sx, h, kappa_max * sx)
+        fx_out[k] = acc / substeps
     return omega, u

@@ -144,7 +144,8 @@ class MagicFormula:
 
         Until a ``.tir`` file of the real tyre is given, the MORPHEUS solid-tyre estimate stands in
         for any tyre [chosen], adapted to what the design states: unloaded radius,
-        friction (``LMUX = LMUY = peak_friction / PDX1``) and vertical stiffness (the datasheet
+        friction (LMUX, LMUY scaled by ``peak_friction / PDX1`` and ``peak_friction / PDY1``) and
+        vertical stiffness (the datasheet
         value, else the static characteristic linearised at the file's nominal load). For the
         MORPHEUS presets this is the shipped file unchanged.
         """
@@ -152,9 +153,10 @@ class MagicFormula:
         changes: dict[str, float] = {}
         if tyre.radius_m != base["UNLOADED_RADIUS"]:
             changes["UNLOADED_RADIUS"] = float(tyre.radius_m)
-        mu_scale = float(tyre.peak_friction) / base["PDX1"]
-        if abs(mu_scale - 1.0) > 1e-12:
-            changes["LMUX"] = changes["LMUY"] = mu_scale
+        for scale, peak in (("LMUX", "PDX1"), ("LMUY", "PDY1")):
+            factor = float(tyre.peak_friction) / base[peak]
+            if abs(factor - 1.0) > 1e-12:
+                changes[scale] = base[scale] * factor
         cz = tyre.vertical_stiffness_datasheet_npm or tyre.linearised_stiffness_npm(base["FNOMIN"])
         if cz != base["VERTICAL_STIFFNESS"]:
             changes["VERTICAL_STIFFNESS"] = float(cz)

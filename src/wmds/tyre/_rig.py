@@ -23,6 +23,7 @@ def constant_torque_response(
     settle_s: float = 1.0,
     sigma_min_m: float = 1e-4,
     kappa_max: float = 1.0,
+    substeps: int = 8,
 ) -> NDArray[np.float64]:
     """Longitudinal tyre force of a wheel driven at constant torque while its load varies.
 
@@ -49,6 +50,11 @@ def constant_torque_response(
     settle_s : float, s
     sigma_min_m, kappa_max : float
         Transient-slip bounds as in :class:`~wmds.tyre.RelaxedSlip`.
+    substeps : int
+        Integration sub-steps per sample, the load held [chosen 8: the scheme is first order; at
+        1 kHz the response at the wheel-slip mode of the MORPHEUS tyre (about 26 Hz, damping
+        ratio 0.13) then comes out about 6 % low, 0.5 % at 7 Hz; one step per 1 ms sample
+        under-reads the resonance by 40 %].
 
     Returns
     -------
@@ -63,14 +69,16 @@ def constant_torque_response(
             raise ParameterError(f"{name} = {v!r}: must be positive")
     if not (math.isfinite(torque_nm) and math.isfinite(settle_s) and settle_s >= 0.0):
         raise ParameterError("torque_nm must be finite and settle_s >= 0")
+    if int(substeps) != substeps or substeps < 1:
+        raise ParameterError(f"substeps = {substeps!r}: must be a whole number >= 1")
     p = tyre.as_array()
     omega0 = speed_mps / tyre["UNLOADED_RADIUS"]
     n_settle = int(round(settle_s / dt_s))
     scratch = np.empty(max(n_settle, 1))
     omega, u = constant_torque_run(p, np.full(max(n_settle, 1), fz[0]), float(torque_nm), float(speed_mps),
                                    float(dt_s), float(wheel_inertia_kgm2), omega0, 0.0, sigma_min_m, kappa_max,
-                                   scratch)
+                                   scratch, int(substeps))
     out = np.empty(fz.size)
     constant_torque_run(p, fz, float(torque_nm), float(speed_mps), float(dt_s), float(wheel_inertia_kgm2),
-                        omega, u, sigma_min_m, kappa_max, out)
+                        omega, u, sigma_min_m, kappa_max, out, int(substeps))
     return out

@@ -11,16 +11,24 @@ _M, _JX, _JY, _C1, _C2, _RHO, _D, _FS, _DS, _X0, _Y0, _LOSS = 0, 1, 2, 3, 4, 5, 
 
 @njit(cache=True)
 def tyre_force(p, delta, delta_dot):
-    """Vertical tyre force for the additional deflection ``delta`` (m) and its rate, N (>= 0)."""
+    """Vertical tyre force for the additional deflection ``delta`` (m) and its rate, N.
+
+    F = F_s + rho [F(delta_s + delta) - F(delta_s)] + d delta_dot with the static law
+    F(x) = c1 x^2 + c2 x, continued below x = 0 by its tangent c2 x (the quadratic would turn up
+    again there). With contact loss (flag) the force is clipped at zero: the tyre cannot pull
+    (spec: F_i >= 0). With rho < 1 the rolling force reaches zero only at a total deflection
+    below zero, -(1 - rho) F_s / (rho c2): the rolling characteristic is the reduced-stiffness
+    law about the static point, not the static law itself.
+    """
     ds = p[_DS]
     c1 = p[_C1]
     c2 = p[_C2]
     d_tot = ds + delta
-    loss = p[_LOSS] != 0.0
-    if loss and d_tot < 0.0:  # above the unloaded tyre: no contact (F(delta) is only defined for d >= 0)
+    f_tot = c1 * d_tot * d_tot + c2 * d_tot if d_tot > 0.0 else c2 * d_tot
+    f = p[_FS] + p[_RHO] * (f_tot - (c1 * ds * ds + c2 * ds)) + p[_D] * delta_dot
+    if p[_LOSS] != 0.0 and f < 0.0:
         return 0.0
-    f = p[_FS] + p[_RHO] * (c1 * d_tot * d_tot + c2 * d_tot - (c1 * ds * ds + c2 * ds)) + p[_D] * delta_dot
-    return f if (f > 0.0 or not loss) else 0.0
+    return f
 
 
 @njit(cache=True)

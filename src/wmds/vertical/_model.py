@@ -11,7 +11,9 @@ down about +y, roll positive right side down about +x). A body point (x, y) move
 With Delta_i = h_i - z_i the additional tyre deflection under floor height h_i,
 
     F_i = max(0, F_s + rho [F(delta_s + Delta_i) - F(delta_s)] + d dDelta_i/dt),
-    F(delta) = c1 delta^2 + c2 delta,
+    F(delta) = c1 delta^2 + c2 delta  (delta >= 0; continued as c2 delta below),
+
+contact being lost when the force would be negative (the tyre cannot pull),
 
 and, with the static loads F_s = m g / 3 removed (the CoG above the centroid),
 
@@ -54,9 +56,9 @@ class VerticalParams:
         Driver's head relative to the CoG in P.
     g : float, m/s^2
     contact_loss : bool
-        True (default): a tyre cannot pull, F_i >= 0, and leaves the floor when its total
-        deflection would be negative. False: the force law holds for any deflection (with
-        ``c1 = 0`` the model is then exactly linear; see :meth:`linearised`).
+        True (default): a tyre cannot pull, F_i >= 0: it leaves the floor when its force would
+        be negative. False: the force law holds for any deflection (with ``c1 = 0`` the model is
+        then exactly linear; see :meth:`linearised`).
     """
 
     mass_kg: float
@@ -114,8 +116,10 @@ class VerticalParams:
 
     def linearised(self) -> VerticalParams:
         """The linear tyre: the static characteristic replaced by its tangent at the static load
-        (``c1 = 0``, ``c2 = 2 c1 delta_s + c2``), contact never lost. Same static deflection,
-        rolling stiffness, damping and modes; its response is exactly proportional to the floor."""
+        (``c1 = 0``, ``c2 = 2 c1 delta_s + c2``), contact never lost. Same rolling stiffness,
+        damping and modes, and the same forces for small deflections (its own
+        ``static_deflection_m``, F_s over the tangent stiffness, differs from the solid tyre's
+        but cancels out of the forces); its response is exactly proportional to the floor."""
         k_static = 2.0 * self.c1_npm2 * self.static_deflection_m + self.c2_npm
         return replace(self, c1_npm2=0.0, c2_npm=k_static, contact_loss=False)
 
