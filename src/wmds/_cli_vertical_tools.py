@@ -125,6 +125,45 @@ def register(vertical_app: typer.Typer) -> None:
             return
         _print_text(out, result)
 
+    @vertical_app.command("validate")
+    def validate(
+        floor_file: Annotated[Path, typer.Argument(help="Measured floor: a .npz grid (x_m, y_m, z_m), as "
+                                                        "`wmds surface generate` writes.")],
+        trials_file: Annotated[Path, typer.Argument(help="Measured trials: CSV/Parquet with t_s, optional trial, "
+                                                         "a_z_mps2, optional pitch_acc_radps2, roll_acc_radps2.")],
+        speed: Annotated[float, typer.Option(help="Speed of the trials, m/s.")],
+        design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus-vd2019",
+        start_x: Annotated[float, typer.Option(help="Start of the run on the floor grid, x (E), m.")] = 0.0,
+        start_y: Annotated[float, typer.Option(help="Start of the run on the floor grid, y (E), m.")] = 0.0,
+        heading: Annotated[float, typer.Option(help="Direction of the run, rad (0: along +x).")] = 0.0,
+        sample_rate: Annotated[Optional[float], typer.Option("--sample-rate", help="Hz, if the file has no t_s.")] = None,
+        third_octaves: Annotated[bool, typer.Option("--third-octaves", help="Third-octave instead of octave bands.")] = False,
+        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+    ) -> None:
+        """Simulate a measured floor and compare band r.m.s. and total-vibration-value distribution
+        with the measured trials (05-vertical.md)."""
+        from wmds.cli import _print_json, out
+        from wmds.design import load_design
+        from wmds.surface import GridSurface
+        from wmds.vertical import VerticalParams, validate_on_floor
+
+        d = load_design(design)
+        grid = GridSurface.from_npz(floor_file)
+        records, fs = _records(trials_file, "a_z_mps2", ["pitch_acc_radps2", "roll_acc_radps2"], sample_rate)
+        result = validate_on_floor(VerticalParams.from_design(d), grid, records, fs, speed_mps=speed,
+                                   start_m=(start_x, start_y), heading_rad=heading,
+                                   fraction=3 if third_octaves else 1)
+        result = {"design": d.name, "floor_file": str(floor_file), "trials_file": str(trials_file), **result}
+        if as_json:
+            _print_json(result)
+            return
+        out.print(f"{d.name} over {floor_file} at {speed:g} m/s against {result['trials']} measured trial(s):")
+        for name, share in result["share_inside_range"].items():
+            out.print(f"  {name}: simulated band r.m.s. inside the measured range in {share:.0%} of the bands")
+        tv = result["tvv"]
+        out.print(f"  total vibration value: median simulated / measured {tv['median_ratio']:.3g}, "
+                  f"KS statistic {tv['ks_statistic']:.3g}")
+
 
 def _virtual(design: str, speeds: str, trials: int, seed: int, floor: str, bar_height: float, pre_s: float,
              post_s: float, *, progress: bool) -> dict[str, Any]:

@@ -70,7 +70,8 @@ __all__ += [
     "wheel_track_heights",
 ]
 from wmds.surface._crg import save_surface_crg
+from wmds.surface._grid import GridSurface
 from wmds.surface._tracks import DEFAULT_PATH_SPACING_M, path_track_heights
 
-__all__ += ["DEFAULT_PATH_SPACING_M", "path_track_heights", "save_surface_crg"]
+__all__ += ["DEFAULT_PATH_SPACING_M", "GridSurface", "path_track_heights", "save_surface_crg"]
 # --- end 2-D ---

@@ -62,11 +62,12 @@ from wmds.vertical._validate import (
     compare_bands,
     compare_distributions,
     tvv_distribution,
+    validate_on_floor,
 )
 
 __all__ += [
     "Bar", "BarCampaign", "BarSetup", "BarTrials", "DecayIdentification", "EnvelopeLine",
     "SpeedIdentification", "bar_campaign", "envelope_line", "identify_decay", "simulate_bar_trials",
     "synchronise_trials", "BandComparison", "DistributionComparison", "TvvDistribution", "band_edges",
-    "band_rms", "compare_bands", "compare_distributions", "tvv_distribution",
+    "band_rms", "compare_bands", "compare_distributions", "tvv_distribution", "validate_on_floor",
 ]

@@ -328,3 +328,83 @@ def compare_distributions(a: TvvDistribution | ArrayLike, b: TvvDistribution | A
     mb = float(np.median(vb))
     return DistributionComparison(float(res.statistic), float(res.pvalue),
                                   float(np.median(va)) / mb if mb > 0 else math.inf)
+
+
+_DIRECTIONS = (("z", "a_z_mps2", "mps2"), ("pitch", "pitch_acc_radps2", "radps2"),
+               ("roll", "roll_acc_radps2", "radps2"))
+
+
+def validate_on_floor(params, floor, measured: Mapping[str, Sequence[ArrayLike]], fs_hz: float, *,
+                      speed_mps: float, duration_s: float | None = None, start_m: tuple[float, float] = (0.0, 0.0),
+                      heading_rad: float = 0.0, sensor_position_m: tuple[float, float] = (0.0, 0.0),
+                      fraction: int = 1, f_range_hz: tuple[float, float] = (0.5, 80.0)) -> dict[str, object]:
+    """Simulate a measured floor and compare the result with the measured trials (05-vertical.md,
+    "Validation against a measured profile").
+
+    The platform drives straight at ``speed_mps`` from ``start_m`` (E) along ``heading_rad`` over
+    ``floor`` (a :class:`wmds.surface.GridSurface` of the measured floor, or any object with
+    ``sample``); the floor under the three wheels (:func:`wmds.surface.path_track_heights`)
+    drives the nonlinear model from rest on the floor. Per direction present in ``measured``
+    the band r.m.s. of the simulation is compared with the spread of the trials
+    (:func:`compare_bands`), and the distributions of the running total vibration value of
+    simulation and trials (:func:`tvv_distribution`, :func:`compare_distributions`, thinned to
+    one value per second) are compared.
+
+    Parameters
+    ----------
+    params : VerticalParams
+    floor : GridSurface or sampler
+    measured : mapping
+        ``a_z_mps2`` (at the sensor point), optional ``pitch_acc_radps2``, ``roll_acc_radps2``:
+        each a sequence of trial records at ``fs_hz``.
+    fs_hz : float, Hz
+    speed_mps : float, m/s
+    duration_s : float, s, optional
+        Simulated time; default the median trial length.
+    sensor_position_m : (float, float), m
+        The vertical sensor's position in P; a_z = z'' - x_s theta'' + y_s phi''.
+    fraction, f_range_hz
+        Bands (octaves by default), see :func:`compare_bands`.
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``bands`` per direction (``BandComparison.to_dict``), ``tvv`` (simulated and
+        measured quantiles, KS statistic, median ratio), ``share_inside_range`` per direction.
+    """
+    from wmds.surface import path_track_heights
+    from wmds.vertical._simulate import floor_state, simulate_vertical
+
+    if "a_z_mps2" not in measured:
+        raise ParameterError("measured: give at least the vertical acceleration trials 'a_z_mps2'")
+    if not (np.isfinite(speed_mps) and speed_mps > 0):
+        raise ParameterError(f"speed_mps = {speed_mps!r}: must be a positive speed")
+    trials = {k: [np.asarray(r, float) for r in v] for k, v in measured.items() if len(v)}
+    n = int(round(duration_s * fs_hz)) if duration_s else int(np.median([r.size for r in trials["a_z_mps2"]]))
+    if n < 16:
+        raise ParameterError("the simulated record would be shorter than 16 samples")
+    t = np.arange(n) / fs_hz
+    x = start_m[0] + speed_mps * t * math.cos(heading_rad)
+    y = start_m[1] + speed_mps * t * math.sin(heading_rad)
+    psi = np.full(n, float(heading_rad))
+    h, hd = path_track_heights(floor, t, x, y, psi, np.asarray(params.wheel_positions_m, float))
+    res = simulate_vertical(params, t, h, hd, initial_state=floor_state(params, h[0], hd[0]))
+    xs, ys = sensor_position_m
+    sim = {"a_z_mps2": res["z_acc_mps2"] - xs * res["pitch_acc_radps2"] + ys * res["roll_acc_radps2"],
+           "pitch_acc_radps2": res["pitch_acc_radps2"], "roll_acc_radps2": res["roll_acc_radps2"]}
+    bands, shares = {}, {}
+    for name, column, unit in _DIRECTIONS:
+        if column in trials:
+            cmp = compare_bands(sim[column], trials[column], fs_hz, f_range_hz=f_range_hz, fraction=fraction)
+            bands[name] = cmp.to_dict(unit)
+            shares[name] = cmp.share_inside_range
+    rec_sim = {name: sim[column] for name, column, _ in _DIRECTIONS if column in trials}
+    n_trials = len(trials["a_z_mps2"])
+    rec_meas = [{name: trials[column][i] for name, column, _ in _DIRECTIONS
+                 if column in trials and i < len(trials[column])} for i in range(n_trials)]
+    d_sim = tvv_distribution(fs_hz, rec_sim)
+    d_meas = tvv_distribution(fs_hz, rec_meas)
+    ks = compare_distributions(d_sim, d_meas, thin=max(1, int(round(fs_hz))))
+    return {"speed_mps": float(speed_mps), "duration_s": n / fs_hz, "trials": n_trials, "bands": bands,
+            "share_inside_range": shares, "contact_lost_samples": res.contact_lost,
+            "tvv": {"simulated": d_sim.to_dict(), "measured": d_meas.to_dict(), **ks.to_dict()}}
