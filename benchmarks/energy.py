@@ -40,7 +40,7 @@ def main() -> None:
     result = {
         "benchmark": "energy",
         "machine": platform.processor() or platform.machine(),
-        "simulated_s": run.summary["duration_s"],
+        "simulated_s": run.summary.duration_s,
         "steps": int(motion.t_s.size),
         "record_every": 10,
         "platform_wall_s": t_platform,

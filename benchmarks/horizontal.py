@@ -5,7 +5,8 @@ motion cueing, motion control and platform dynamics (`wmds.studies.horizontal_ru
 output kept every 10th step), timed on one core: the real-time factor (target >= 200). Baseline
 in the same process: the plain-Python reference of the same platform step
 (`wmds.platform._dynamics.reference_step`, which the tests compare the kernel against) against the
-compiled step `wmds.platform._kernels.platform_step`, per step.
+compiled step `wmds.platform._kernels.platform_step`, per step. Both address the arrays through the
+same named layouts (`_kernels.PAR`, `STATE`, `REF`, `OUT`).
 
     python benchmarks/horizontal.py [--minutes 60] [--reference-steps 2000]
 """
@@ -20,9 +21,9 @@ import time
 import numpy as np
 
 from wmds.design import load_design
-from wmds.platform import PlatformParams
+from wmds.platform import PlatformModel
 from wmds.platform import _kernels as K
-from wmds.platform._dynamics import initial_state, pack_parameters, reference_step
+from wmds.platform._dynamics import reference_step
 from wmds.scenario import urban_parcours
 from wmds.studies import horizontal_run
 from wmds.tyre import MagicFormula
@@ -31,18 +32,21 @@ from wmds.tyre import MagicFormula
 def step_speedup(n_ref: int) -> dict[str, float]:
     design = load_design("morpheus")
     tyre = MagicFormula.morpheus_solid()
-    tp = np.ascontiguousarray(tyre.as_array())
-    par = pack_parameters(design, tyre, PlatformParams(), 1e-3)
-    st0 = initial_state(par, tp, v_x_mps=3.0, v_y_mps=-1.0, yaw_rate_radps=0.2, steering_rad=[0.1, 0.5, -0.3])
-    ref = np.array([1.0, -0.5, 3.1, -0.9, 0.0, 0.0, 0.0, 0.2, 0.0])
-    out = np.empty(K.N_OUT)
+    model = PlatformModel.from_design(design, tyre=tyre)
+    tp = model.tyre_array()
+    par = model.parameter_array(1e-3)
+    st0 = model.initial_state(v_x_mps=3.0, v_y_mps=-1.0, yaw_rate_radps=0.2, steering_rad=[0.1, 0.5, -0.3]).writable()
+    ref = K.REF.pack(a_ff_x_mps2=1.0, a_ff_y_mps2=-0.5, v_x_mps=3.1, v_y_mps=-0.9, x_m=0.0, y_m=0.0, psi_rad=0.0,
+                     yaw_rate_radps=0.2, yaw_acc_radps2=0.0)
+    out = np.empty(K.OUT.size)
+    work = np.empty(K.WORK.size)
     st = st0.copy()
-    K.platform_step(par, tp, st, ref, 1e-3, out)  # compile
+    K.platform_step(par, tp, st, ref, 1e-3, out, work)  # compile
     n_fast = 200 * n_ref
     st = st0.copy()
     t0 = time.perf_counter()
     for _ in range(n_fast):
-        K.platform_step(par, tp, st, ref, 1e-3, out)
+        K.platform_step(par, tp, st, ref, 1e-3, out, work)
     fast = (time.perf_counter() - t0) / n_fast
     st = st0.copy()
     t0 = time.perf_counter()
@@ -65,7 +69,7 @@ def main() -> None:
     motion = urban_parcours(args.minutes, seed=0)
     t_scenario = time.perf_counter() - t0
     run = horizontal_run(design, motion, scale=0.7, record_every=10)
-    s = run.summary
+    s = run.summary.to_dict()
     result = {
         "benchmark": "horizontal",
         "machine": platform.processor() or platform.machine(),

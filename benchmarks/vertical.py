@@ -100,8 +100,8 @@ def _point(minutes: float) -> dict:
     horizontal_s = time.perf_counter() - t0
     return {"point_minutes": minutes, "point_s": point_s, "point_horizontal_s": horizontal_s,
             "point_vertical_share": 1.0 - horizontal_s / point_s,
-            "point_roughness_coefficient_m3": res["roughness_coefficient_m3"],
-            "point_evaluations": res["seeds"][0]["by_exceedance"]["0"]["evaluations"]}
+            "point_roughness_coefficient_m3": res.roughness_coefficient_m3,
+            "point_evaluations": res.seeds[0].by_exceedance["0"].evaluations}
 
 
 if __name__ == "__main__":

@@ -138,10 +138,10 @@ def test_search_finds_the_root_of_a_known_nonlinear_level():
     assert lin[0.0].evaluations == 1
 
 
-@pytest.mark.parametrize("tire", ["linear", "solid"])
-def test_found_floor_is_where_the_criterion_just_holds(excitation, tire):
+@pytest.mark.parametrize("tyre", ["linear", "solid"])
+def test_found_floor_is_where_the_criterion_just_holds(excitation, tyre):
     vp = VerticalParams.from_design(DESIGN)
-    vp = vp.linearised() if tire == "linear" else vp
+    vp = vp.linearised() if tyre == "linear" else vp
     thr = DESIGN.perception.vibration_total_mps2
     e = 0.1
 
@@ -150,7 +150,7 @@ def test_found_floor_is_where_the_criterion_just_holds(excitation, tire):
         return {e: exceedance_level(a, e)}
 
     rtol = 0.01
-    r = search_roughness(level, [e], thr, linear=tire == "linear", rtol=rtol)[e]
+    r = search_roughness(level, [e], thr, linear=tyre == "linear", rtol=rtol)[e]
     phi = r.roughness_coefficient_m3
     at, _ = head_vibration(vp, excitation, phi)
     above, _ = head_vibration(vp, excitation, phi * (1 + 2 * rtol))
@@ -168,17 +168,17 @@ def test_static_tilt_of_the_linear_tyre_matches_the_closed_form():
     m, h, side = vp.mass_kg, DESIGN.platform.cog_height_m, DESIGN.platform.triangle_side_m
     k = vp.rolling_stiffness_npm
     acc = 3.0
-    res = static_disturbances(DESIGN, [acc], directions=24, tire="linear")
+    res = static_disturbances(DESIGN, [acc], directions=24, tyre="linear")
     tilt = 2 * m * acc * h / (k * side ** 2)
-    assert res["tilt_deg_max"] == pytest.approx(math.degrees(tilt), rel=1e-9)
+    assert res.tilt_deg_max == pytest.approx(math.degrees(tilt), rel=1e-9)
     # nose up under forward acceleration: the felt force grows by g * tilt, in the same direction
     # (a sign error in theta, phi or the gravity terms would make it shrink: excess -g tilt)
-    row = res["by_acceleration"][0]
-    assert row["felt_excess_mps2_min"] == pytest.approx(G * tilt, rel=1e-4)
-    assert row["felt_excess_mps2_max"] == pytest.approx(G * tilt, rel=1e-4)
-    assert res["direction_deviation_deg_max"] < 1e-9
+    row = res.by_acceleration[0]
+    assert row.felt_excess_mps2_min == pytest.approx(G * tilt, rel=1e-4)
+    assert row.felt_excess_mps2_max == pytest.approx(G * tilt, rel=1e-4)
+    assert res.direction_deviation_deg_max < 1e-9
     jnd = DESIGN.perception.weber_coefficient * acc + DESIGN.perception.translational_acceleration_mps2
-    assert res["weber_ratio_max"] == pytest.approx(G * tilt / jnd, rel=1e-6)
+    assert res.weber_ratio_max == pytest.approx(G * tilt / jnd, rel=1e-6)
 
 
 def test_static_lift_off_starts_at_the_tipping_acceleration():
@@ -186,15 +186,15 @@ def test_static_lift_off_starts_at_the_tipping_acceleration():
     a_tip = DESIGN.platform.tipping_acceleration_mps2()
     below = static_disturbances(DESIGN, [0.98 * a_tip], directions=72)
     above = static_disturbances(DESIGN, [0.5, 1.02 * a_tip], directions=72)
-    assert below["lift_off_mps2"] == []
-    assert above["lift_off_mps2"] == [pytest.approx(1.02 * a_tip)]
+    assert below.lift_off_mps2 == ()
+    assert above.lift_off_mps2 == (pytest.approx(1.02 * a_tip),)
 
 
 def test_nonlinear_static_tilt_tends_to_the_linear_one_at_small_acceleration():
     # the solid tyre's characteristic is smooth: at small load changes its tangent (the linear
     # tyre) describes it, the difference being of second order in the load change
-    lin = static_disturbances(DESIGN, [0.5], directions=12, tire="linear")["tilt_deg_max"]
-    non = static_disturbances(DESIGN, [0.5], directions=12, tire="solid")["tilt_deg_max"]
+    lin = static_disturbances(DESIGN, [0.5], directions=12, tyre="linear").tilt_deg_max
+    non = static_disturbances(DESIGN, [0.5], directions=12, tyre="solid").tilt_deg_max
     assert non == pytest.approx(lin, rel=0.05)
 
 
@@ -219,12 +219,12 @@ def test_indirect_disturbances_vanish_without_load_variation():
     fs = DESIGN.platform.mass_kg * G / 3.0
     const = np.full((2000, 3), fs)
     res = indirect_disturbances(DESIGN, 1e-3, const, [1.0, 3.0])
-    assert res["weber_ratio_max"] < 1e-5
-    assert {r["direction_deg"] for r in res["by_acceleration"]} == {0.0, 180.0}
+    assert res.weber_ratio_max < 1e-5
+    assert {r.direction_deg for r in res.by_acceleration} == {0.0, 180.0}
     vary = const * (1.0 + 0.05 * np.sin(2 * np.pi * 7.0 * np.arange(2000) / 1000.0))[:, None]
-    assert indirect_disturbances(DESIGN, 1e-3, vary, [1.0, 3.0])["weber_ratio_max"] > 1e-3
+    assert indirect_disturbances(DESIGN, 1e-3, vary, [1.0, 3.0]).weber_ratio_max > 1e-3
     # beyond the friction margin the acceleration is skipped, not evaluated with spinning wheels
-    assert indirect_disturbances(DESIGN, 1e-3, const, [1.0, 7.9])["skipped_mps2"] == [7.9]
+    assert indirect_disturbances(DESIGN, 1e-3, const, [1.0, 7.9]).skipped_mps2 == (7.9,)
 
 
 def test_constant_torque_rig_follows_slow_load_changes_quasi_statically():
@@ -259,6 +259,7 @@ def test_constant_torque_rig_converges_at_the_wheel_slip_mode():
 # ------------------------------------------------------------------------------ CLI
 
 
+@pytest.mark.slow
 def test_cli_json_keys_and_grid_resume(tmp_path, capsys):
     assert main(["acceptable-surface", "--minutes", "0.5", "--seeds", "2", "--exceed", "0.1", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -269,7 +270,7 @@ def test_cli_json_keys_and_grid_resume(tmp_path, capsys):
     assert lo <= out["roughness_coefficient_m3"] <= hi
     assert out["exceedance_share"] <= 0.1
     args = ["acceptable-surface", "--minutes", "0.5", "--seeds", "1", "--grid", "--scales", "0.5,1.0",
-            "--tire", "linear", "--out", str(tmp_path), "--json"]
+            "--tyre", "linear", "--out", str(tmp_path), "--json"]
     assert main(args) == 0
     first = json.loads(capsys.readouterr().out)
     assert first["points_reused"] == 0 and len(first["rows"]) == 6
@@ -285,7 +286,8 @@ def test_cli_json_keys_and_grid_resume(tmp_path, capsys):
 def test_cli_rejects_bad_arguments(capsys):
     assert main(["acceptable-surface", "--exceed", "1.5", "--minutes", "0.5"]) == 1
     assert "exceedance" in capsys.readouterr().err
-    assert main(["acceptable-surface", "--tire", "air", "--minutes", "0.5"]) == 1
+    assert main(["acceptable-surface", "--tire", "air", "--minutes", "0.5"]) == 1  # the old spelling still works
+    assert main(["acceptable-surface", "--tyre", "air", "--minutes", "0.5"]) == 1
     assert main(["acceptable-surface", "--grid", "--scales", "a,b", "--minutes", "0.5"]) == 1
     assert main(["acceptable-surface", "--grid", "--seeds", "0", "--scales", "0.5", "--minutes", "0.5"]) == 1
     assert main(["acceptable-surface", "--grid", "--scales", "0.5", "--minutes", "0.5", "--seeds", "1",
@@ -294,5 +296,83 @@ def test_cli_rejects_bad_arguments(capsys):
 
 
 def test_params_validation():
-    with pytest.raises(Exception, match="tire"):
-        AcceptableSurfaceParams(tire="pneumatic")
+    with pytest.raises(Exception, match="tyre"):
+        AcceptableSurfaceParams(tyre="pneumatic")
+
+
+# ------------------------------------------------------------------------------ typed results
+# The JSON keys of `wmds acceptable-surface --json` (and --grid) as they were before the results
+# became dataclasses: a renamed field must show up here.
+
+SURFACE_KEYS = {"exceedance", "roughness_coefficient_m3", "roughness_coefficient_m3_range",
+                "roughness_coefficient_m3_per_seed", "depth_gauge_4m_m", "iso8608_class", "exceedance_share",
+                "design", "tire", "scale", "minutes", "seeds", "threshold_mps2", "by_exceedance", "asphalt",
+                "horizontal", "weber_ratio_max", "tilt_deg_max", "direction_deviation_deg_max", "disturbances",
+                "elapsed_s"}
+GRID_KEYS = {"design", "tire", "waviness", "minutes", "seeds", "scales", "exceedances", "rows", "points_reused",
+             "asphalt_roughness_coefficient_m3"}
+
+
+def test_disturbance_results_have_the_json_keys():
+    static = static_disturbances(DESIGN, [0.5, 2.0], directions=12, tyre="linear").to_dict()
+    assert set(static) == {"tilt_deg_max", "direction_deviation_deg_max", "weber_ratio_max", "direction_jnd_deg",
+                           "by_acceleration", "lift_off_mps2"}
+    assert set(static["by_acceleration"][0]) == {"acceleration_mps2", "tilt_deg_max", "direction_deviation_deg_max",
+                                                 "weber_ratio_max", "felt_excess_mps2_max", "felt_excess_mps2_min"}
+    const = np.full((500, 3), DESIGN.platform.mass_kg * G / 3.0)
+    indirect = indirect_disturbances(DESIGN, 1e-3, const, [1.0]).to_dict()
+    assert set(indirect) == {"weber_ratio_max", "weber_ratio_q95_max", "speed_mps", "by_acceleration", "skipped_mps2"}
+    assert set(indirect["by_acceleration"][0]) == {"acceleration_mps2", "direction_deg", "weber_ratio_q50",
+                                                   "weber_ratio_q95", "weber_ratio_max"}
+    json.dumps([static, indirect], allow_nan=False)
+
+
+def test_acceptable_surface_result_has_the_json_keys():
+    from wmds.scenario import straight_acceleration
+    from wmds.studies import AcceptableSurfaceParams, SeedPoint, acceptable_surface
+
+    params = AcceptableSurfaceParams(tyre="linear", disturbance_minutes=0.05, static_directions=12)
+    res = acceptable_surface(DESIGN, motion=straight_acceleration(2.0, 6.0), seeds=1, params=params)
+    out = res.to_dict()
+    assert set(out) == SURFACE_KEYS
+    assert out["tire"] == res.tyre == "linear"
+    assert set(out["disturbances"]) == {"indirect", "static", "roughness_coefficient_m3", "record_s"}
+    assert set(out["asphalt"]) == {"depth_gauge_4m_m", "roughness_coefficient_m3", "acceptable"}
+    assert set(out["horizontal"]) == {"tracking_rms_mps2", "max_speed_mps", "max_distance_from_origin_m"}
+    assert set(out["seeds"][0]) == {"seed", "by_exceedance", "elapsed_s"}
+    assert set(out["seeds"][0]["by_exceedance"]["0"]) == {"roughness_coefficient_m3", "upper_m3", "exceedance_share",
+                                                         "evaluations", "a_v_max_mps2"}
+    assert out["by_exceedance"][0] == {k: out[k] for k in out["by_exceedance"][0]}  # the first is at top level
+    json.dumps(out, allow_nan=False)
+    # a seed point read back from its stored JSON form (what the grid resumes from) is the same point
+    point = res.seeds[0]
+    assert SeedPoint.from_dict(json.loads(json.dumps(point.to_dict()))) == point
+    # without the disturbances their four keys are left out, not null
+    bare = acceptable_surface(DESIGN, motion=straight_acceleration(2.0, 6.0), seeds=1, params=params,
+                              disturbances=False).to_dict()
+    assert set(bare) == SURFACE_KEYS - {"weber_ratio_max", "tilt_deg_max", "direction_deviation_deg_max",
+                                        "disturbances"}
+
+
+def test_grid_result_has_the_json_keys_and_resumes_from_stored_points(tmp_path):
+    from wmds.studies import AcceptableSurfaceParams, acceptable_surface_grid
+
+    kw = dict(scales=(0.7,), exceedances=(0.0, 0.5), minutes=0.5, seeds=1, params=AcceptableSurfaceParams(tyre="linear"),
+              out_dir=tmp_path)
+    first = acceptable_surface_grid(DESIGN, **kw)
+    out = first.to_dict()
+    assert set(out) == GRID_KEYS
+    assert set(out["rows"][0]) == {"scale", "exceedance", "roughness_coefficient_m3", "roughness_coefficient_m3_range",
+                                   "roughness_coefficient_m3_per_seed", "depth_gauge_4m_m", "iso8608_class",
+                                   "exceedance_share"}
+    # the stored point keeps the on-disk format of the points written before the typed results
+    # (settings spelled "tire"), so an interrupted grid from then is resumed, not recomputed
+    stored = json.loads((tmp_path / "points" / "scale0.7_seed1.json").read_text())
+    assert set(stored) == {"settings", "point"} and stored["settings"]["tire"] == "linear"
+    assert stored["settings"]["params"].startswith("AcceptableSurfaceParams(tire='linear', ")
+    assert set(stored["point"]) == {"seed", "by_exceedance", "elapsed_s"}
+    for row in out["rows"]:
+        saved = stored["point"]["by_exceedance"][f"{row['exceedance']:g}"]
+        assert saved["roughness_coefficient_m3"] == row["roughness_coefficient_m3_per_seed"][0]
+    again = acceptable_surface_grid(DESIGN, **kw)
+    assert again.points_reused == 1 and again.rows == first.rows

@@ -175,6 +175,7 @@ def test_vibration_bad_file(capsys, tmp_path):
 # ---- main job -------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_run_writes_report_and_summary(capsys, tmp_path):
     out_dir = tmp_path / "out"
     code, out, _ = run_cli(capsys, "run", "--out", str(out_dir), "--json")
@@ -208,6 +209,24 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
     assert lat["worst_case"] in ("1.1.1", "1.1.2", "1.2", "2.1.1", "2.1.2", "2.2")
     assert lat["verdict"]["pass"] == (lat["worst_iacl50_s"] <= lat["verdict"]["iacl50_limit_s"]
                                       and lat["worst_iaclgain_s"] <= lat["verdict"]["iaclgain_limit_s"])
+    # the typed summary's to_dict() (what --json prints) keeps the keys of summary.json before it
+    assert set(summary) == {"wmds_version", "design", "floor", "depth_gauge_relation", "horizontal", "vertical",
+                            "energy", "latency", "perception", "elapsed_s"}
+    assert set(hor) == {"scale", "duration_s", "dt_s", "wall_time_s", "realtime_factor", "tracking_rms_mps2",
+                        "mca_tracking_rms_mps2", "max_speed_mps", "max_distance_from_origin_m",
+                        "max_friction_utilisation", "left_driving_area", "beyond_friction_s", "lift_off_s",
+                        "max_position_error_m", "max_tilt_rad", "threshold_violations", "minutes", "seed"}
+    assert set(ver) == {"default_floor_roughness_coefficient_m3", "a_v_max_mps2", "share_above_threshold",
+                        "threshold_mps2", "acceptable"}
+    assert set(acc) == {"roughness_coefficient_m3", "roughness_coefficient_m3_range", "depth_gauge_4m_m",
+                        "iso8608_class", "exceedance_share", "weber_ratio_max", "tilt_deg_max",
+                        "direction_deviation_deg_max", "by_exceedance", "asphalt", "scale", "minutes"}
+    assert set(en) == {"energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "min_soc", "run_time_h",
+                       "energy_by_consumer_kwh", "recuperated_kwh", "losses_kwh", "session_h", "scale", "minutes"}
+    assert set(lat) == {"worst_case", "worst_iacl50_s", "worst_iaclgain_s", "steer_90deg_step_s", "verdict"}
+    assert {"asphalt_depth_gauge_m", "asphalt_roughness_coefficient_m3", "coefficient", "exponent"} <= set(
+        summary["depth_gauge_relation"])
+    assert set(summary["perception"]) >= {"vibration_total_mps2", "weber_coefficient", "weightings"}
 
 
 def test_surface_generate_opencrg_matches_npz(capsys, tmp_path):

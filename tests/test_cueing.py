@@ -17,7 +17,7 @@ from wmds.cueing import (
     ideal_mca,
     tilt_time_constants,
 )
-from wmds.cueing._kernels import ideal_mca_kernel, ideal_mca_reference, rate_limited_step
+from wmds.cueing._kernels import OUT, PAR, STATE, ideal_mca_kernel, ideal_mca_reference, rate_limited_step
 from wmds.design import G, DrivingArea, PerceptionThresholds
 
 DT = 0.001
@@ -37,10 +37,15 @@ def test_kernel_equals_plain_python_reference():
     ax = np.cumsum(rng.normal(0, 0.2, n))
     ay = np.cumsum(rng.normal(0, 0.2, n))
     r = np.cumsum(rng.normal(0, 0.01, n))
-    args = (DT, 0.7, 1.0, 0.01, 0.008, G, 0.26, 0.1047, 0.1047, 0.1, 0.1, 0.0025, 0.1)
-    out = ideal_mca_kernel(ax, ay, r, *args, np.empty((n, 17)))
-    ref = ideal_mca_reference(ax, ay, r, *args)
+    par = PAR.pack(scale=0.7, yaw_scale=1.0, alpha_x=0.01, alpha_y=0.008, g_mps2=G, tilt_max_rad=0.26,
+                   tilt_rate_max_radps=0.1047, tilt_acc_max_radps2=0.1047, washout_acc_max_mps2=0.1,
+                   washout_jerk_max_mps3=0.1, washout_kp_1ps2=0.0025, washout_kd_1ps=0.1)
+    st0 = STATE.pack({name: 0.0 for name in STATE.names} | {"lp_x_mps2": 0.7 * ax[0], "lp_y_mps2": 0.7 * ay[0]})
+    st1, st2 = st0.copy(), st0.copy()
+    out = ideal_mca_kernel(par, st1, ax, ay, r, DT, np.empty((n, OUT.size)))
+    ref = ideal_mca_reference(par, st2, ax, ay, r, DT)
     assert np.allclose(out, ref, rtol=1e-10, atol=1e-12)
+    assert np.allclose(st1, st2, rtol=1e-10, atol=1e-12)
 
 
 def test_rate_limiter_reaches_a_step_in_minimum_time_without_overshoot():

@@ -11,6 +11,7 @@ import pytest
 
 from wmds import DesignError
 from wmds.design import G, design_from_dict, design_to_toml, load_design, preset_names, preset_text
+from wmds.tyre import VerticalCharacteristic
 
 PRESETS = ("morpheus", "morpheus-vd2019", "full-scale")
 
@@ -93,12 +94,13 @@ def test_morpheus_vd2019_tyre_reproduces_the_thesis_stiffness_and_frequency():
     d = load_design("morpheus-vd2019")
     t = d.wheel_unit.tyre
     load = d.platform.mass_kg * G / 3
-    k = t.linearised_stiffness_npm(load)
+    ch = VerticalCharacteristic.of(t)
+    k = ch.stiffness_npm(load)
     assert k == pytest.approx(1.3e6, rel=0.01)
     f = math.sqrt(k / (d.platform.mass_kg / 3)) / (2 * math.pi)
     assert 9.6 < f < 10.0
     # the static characteristic reproduces the load at the static deflection
-    assert t.static_force_n(t.static_deflection_m(load)) == pytest.approx(load)
+    assert ch.force_n(ch.deflection_m(load)) == pytest.approx(load)
 
 
 def _morpheus_dict():

@@ -33,9 +33,13 @@ def test_straight_acceleration_is_cued_at_the_scaled_level():
     assert np.median(np.abs(run.perceived_x_mps2[phase] - mca_cue)) < 0.02
     assert np.abs(run.perceived_y_mps2[phase]).max() < 0.05
     assert run.demand_x_mps2[phase] == pytest.approx(1.0)
-    assert KEYS <= set(run.summary)
-    assert 0.0 < run.summary["max_friction_utilisation"] < 0.5
-    assert run.summary["realtime_factor"] > 0
+    assert KEYS <= set(run.summary.to_dict())
+    assert 0.0 < run.summary.max_friction_utilisation < 0.5
+    assert run.summary.realtime_factor > 0
+    # the whole summary (`wmds simulate --json` before the typed results, less its own two keys)
+    assert set(run.summary.to_dict()) == KEYS | {
+        "design", "scale", "duration_s", "dt_s", "wall_time_s", "mca_tracking_rms_mps2", "beyond_friction_s",
+        "lift_off_s", "max_position_error_m", "max_tilt_rad"}
 
 
 def test_simulate_command_writes_platform_and_summary(tmp_path, capsys):

@@ -8,10 +8,13 @@ import math
 import numpy as np
 import pytest
 
+from wmds import ParameterError
 from wmds.design import G, load_design
 from wmds.platform import (
     PLATFORM_CHANNELS,
+    PlatformModel,
     PlatformParams,
+    SteeringDrive,
     blend_steering_line,
     distribute_forces,
     kinematic_steering,
@@ -19,7 +22,7 @@ from wmds.platform import (
     simulate_platform,
 )
 from wmds.platform import _kernels as K
-from wmds.platform._dynamics import initial_state, pack_parameters, reference_step
+from wmds.platform._dynamics import reference_step
 from wmds.tyre import MagicFormula
 
 D = load_design("morpheus")
@@ -30,6 +33,19 @@ RC, RI = PL.circumradius_m, PL.inradius_m
 TYRE = MagicFormula.morpheus_solid()
 TP = TYRE.as_array()
 MU = D.wheel_unit.tyre.peak_friction
+MODEL = PlatformModel.from_design(D, tyre=TYRE)
+
+
+def _wheel(i):
+    """Offset of wheel i's record in the state array."""
+    return K.STATE.wheels + K.WHEEL.size * i
+
+
+def _step(par, st, ref, dt=1e-3):
+    """One compiled step on a copy of ``st``: (state, output row)."""
+    s1, o1 = st.copy(), np.empty(K.OUT.size)
+    K.platform_step(par, TP, s1, ref, dt, o1, np.empty(K.WORK.size))
+    return s1, o1
 
 
 def _run(t_end, a_x=0.0, a_y=0.0, dt=1e-3, design=D, **kw):
@@ -48,32 +64,29 @@ def _wheel_forces_p(res, i):
 
 
 # --------------------------------------------------------------------------- kernel pieces
-def test_index_maps_match_the_kernel_constants():
-    """The kernel addresses parameters and state by literal index (numba-friendly); this pins
-    the maps it was written against, so a reordering cannot pass silently."""
-    expected = {
-        "mass": 0, "yaw_inertia": 1, "cog_height": 2, "g": 3, "w1x": 4, "t1x": 10, "radius_sum": 16,
-        "inv00": 17, "steer_inertia": 26, "steer_kp": 27, "steer_kv": 28, "steer_rate_max": 29,
-        "steer_acc_max": 30, "steer_dec_frac": 31, "wheel_inertia": 32, "torque_lag": 33,
-        "wheel_torque_max": 34, "power_max": 35, "k_v": 36, "k_p": 37, "k_r": 38, "k_psi": 39,
-        "v_blend": 40, "f_blend": 41, "carcass_damping_time": 42, "kappa_max": 43, "tan_alpha_max": 44,
-        "sigma_min": 45, "mu_peak": 46, "v_roll_smooth": 47, "slip_ff_iterations": 48,
-        "slip_ff_alpha_max": 49, "head_x": 50, "head_y": 51, "bore_radius": 52, "bore_rate0": 53,
-        "bore_v_fade": 54, "aligning_on": 55, "steer_reference_weight": 56, "wheels_per_unit": 57,
-        "resist_k0": 58, "resist_k1": 59, "drive_on": 60, "steer_full_rate_force": 61,
-    }
-    assert {k: K.PAR[k] for k in expected} == expected and K.N_PAR == 62
-    assert K.ST == {"x": 0, "y": 1, "psi": 2, "vx": 3, "vy": 4, "r": 5, "apx": 6, "apy": 7, "rdot": 8}
-    assert K.WHEEL0 == 10 and K.WSTRIDE == 13
-    assert [K.W[n] for n in ("delta", "delta_rate", "omega", "torque", "u", "v", "sigx", "sigy", "re",
-                             "kya", "mux", "my", "delta_kin")] == list(range(13))
-    assert list(K.REF) == ["a_ff_x", "a_ff_y", "v_x", "v_y", "x", "y", "psi", "r", "rdot"]
-    assert len(set(PLATFORM_CHANNELS)) == len(PLATFORM_CHANNELS) == K.N_OUT
-    assert PLATFORM_CHANNELS[K.NB] == "fz1_n" and PLATFORM_CHANNELS[K.NB + K.NW] == "fz2_n"
+def test_layouts_are_consistent_and_the_packer_fills_every_field():
+    """The kernel, the packer and the reference address the arrays only through the layouts:
+    every field has its own slots, the packer sets every one (``pack`` refuses a missing field),
+    and the output channels line up with the output layout."""
+    for lay in (K.PAR, K.STATE, K.WHEEL, K.REF, K.OUT, K.WHEEL_OUT, K.STEER, K.DRIVE):
+        slots = sorted(i for n in lay.names for i in range(lay.block(n).start, lay.block(n).stop))
+        assert slots == list(range(lay.size))
+    par = MODEL.parameter_array(1e-3)
+    assert par.shape == (K.PAR.size,) and np.all(np.isfinite(par))
+    assert par[K.PAR.mass_kg] == M and par[K.PAR.cog_height_m] == H
+    assert par[K.PAR.steering + K.STEER.inertia_kgm2] == D.wheel_unit.steering.inertia_kgm2
+    np.testing.assert_array_equal(par[K.PAR.block("wheel_x_m")], W[:, 0])
+    assert len(set(PLATFORM_CHANNELS)) == len(PLATFORM_CHANNELS) == K.OUT.size
+    assert PLATFORM_CHANNELS[K.OUT.wheels] == "fz1_n"
+    assert PLATFORM_CHANNELS[K.OUT.wheels + K.WHEEL_OUT.size] == "fz2_n"
+    assert PLATFORM_CHANNELS[K.OUT.wheels + K.WHEEL_OUT.size * 2 + K.WHEEL_OUT.torque_cmd_nm] == "torque_cmd3_nm"
+    state = MODEL.initial_state(steering_rad=[0.1, 0.2, 0.3])
+    np.testing.assert_array_equal(state["delta_rad"], [0.1, 0.2, 0.3])
+    assert set(state.to_dict()) >= {"x_m", "omega_radps", "delta_kin_rad", "ref_psi_rad", "t_s", "steps"}
 
 
 def test_numba_pieces_equal_numpy_motion_control():
-    par = pack_parameters(D, TYRE, PlatformParams(), 1e-3)
+    par = MODEL.parameter_array(1e-3)
     rng = np.random.default_rng(3)
     for ax, ay, rdd in rng.normal(0, 3, (20, 3)):
         dist = distribute_forces(W, M, JZ, H, ax, ay, rdd, peak_friction=MU)
@@ -97,21 +110,20 @@ def test_numba_pieces_equal_numpy_motion_control():
 
 @pytest.mark.parametrize("v", [(3.0, -1.0, 0.3), (-2.0, 0.5, -0.4), (0.0, 0.0, 0.0), (0.02, 0.0, 0.5)])
 def test_numba_step_equals_plain_python_reference(v):
-    par = pack_parameters(D, TYRE, PlatformParams(), 1e-3)
-    st = initial_state(par, TP, v_x_mps=v[0], v_y_mps=v[1], yaw_rate_radps=v[2], psi_rad=0.4,
-                       steering_rad=[0.1, 2.0, -1.0])
-    st[K.ST["apx"]] = 1.0
+    par = MODEL.parameter_array(1e-3)
+    st = MODEL.initial_state(v_x_mps=v[0], v_y_mps=v[1], yaw_rate_radps=v[2], psi_rad=0.4,
+                             steering_rad=[0.1, 2.0, -1.0]).writable()
+    st[K.STATE.a_x_mps2] = 1.0
     for i in range(3):
-        b = K.WHEEL0 + K.WSTRIDE * i
-        st[b + K.W["u"]] = 0.001 * (i - 1)
-        st[b + K.W["v"]] = -0.002
-        st[b + K.W["delta_rate"]] = 3.0 * (i - 1)
-        st[b + K.W["torque"]] = 100.0 * i
-    ref = np.array([1.0, -0.5, v[0] + 0.1, v[1] + 0.1, 0.01, 0.02, 0.41, v[2] + 0.01, 0.1])
+        b = _wheel(i)
+        st[b + K.WHEEL.u_m] = 0.001 * (i - 1)
+        st[b + K.WHEEL.v_m] = -0.002
+        st[b + K.WHEEL.delta_rate_radps] = 3.0 * (i - 1)
+        st[b + K.WHEEL.torque_nm] = 100.0 * i
+    ref = K.REF.pack(a_ff_x_mps2=1.0, a_ff_y_mps2=-0.5, v_x_mps=v[0] + 0.1, v_y_mps=v[1] + 0.1, x_m=0.01, y_m=0.02,
+                     psi_rad=0.41, yaw_rate_radps=v[2] + 0.01, yaw_acc_radps2=0.1)
     for _ in range(30):
-        s1 = st.copy()
-        o1 = np.empty(K.N_OUT)
-        K.platform_step(par, TP, s1, ref, 1e-3, o1)
+        s1, o1 = _step(par, st, ref)
         s2, o2 = reference_step(par, TP, st, ref, 1e-3)
         np.testing.assert_allclose(s1, s2, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(o1, o2, rtol=1e-9, atol=1e-9)
@@ -242,14 +254,15 @@ def test_steering_step_takes_the_design_time(dt):
     """A 90 deg step (wheel unit alone, at rest) settles within 2 % in 0.8 ... 1.0 of the
     design's step_90deg_time_s (MORPHEUS: 90 deg in under 0.1 s), overshoot below 1 %, and the
     torque limit stays below the steering motor's 240 N m x ratio 5."""
-    par = pack_parameters(D, TYRE, PlatformParams(), dt)
+    drive = SteeringDrive.from_design(D)
     t90 = D.wheel_unit.steering.step_90deg_time_s
-    y = K.steering_step_run(par, math.pi / 2, int(0.4 / dt), dt)
+    n = int(0.4 / dt)
+    y = drive.simulate(np.arange(1, n + 1) * dt, {"delta_ref_rad": np.full(n, math.pi / 2)})["delta_rad"]
     bad = np.nonzero(np.abs(y - math.pi / 2) > 0.02 * math.pi / 2)[0]
     settle = (bad[-1] + 1) * dt
     assert 0.8 * t90 <= settle <= t90
     assert y.max() < 1.01 * math.pi / 2
-    assert par[K.PAR["steer_inertia"]] * par[K.PAR["steer_acc_max"]] < 240.0 * 5.0
+    assert drive.torque_max_nm < 240.0 * 5.0
 
 
 def test_steering_in_the_loop_turns_wheels_in_place_at_standstill():
@@ -423,13 +436,13 @@ def test_twin_wheels_of_the_full_scale_concept():
     for i in (1, 2, 3):
         # rolling resistance adds about 0.015 g / (mu g) = 2 % of utilisation on top
         assert res[f"mu_use{i}"][late].mean() == pytest.approx(3.0 / (mu * G), rel=0.04)
-    par = pack_parameters(fs, TYRE, PlatformParams(), 1e-3)
-    st = initial_state(par, TP, v_x_mps=2.0, steering_rad=[0.1, 0.2, 0.3])
-    ref = np.array([1.0, 0.5, 2.1, 0.1, 0.0, 0.0, 0.0, 0.05, 0.0])
+    model = PlatformModel.from_design(fs, tyre=TYRE)
+    par = model.parameter_array(1e-3)
+    st = model.initial_state(v_x_mps=2.0, steering_rad=[0.1, 0.2, 0.3]).writable()
+    ref = K.REF.pack(a_ff_x_mps2=1.0, a_ff_y_mps2=0.5, v_x_mps=2.1, v_y_mps=0.1, x_m=0.0, y_m=0.0, psi_rad=0.0,
+                     yaw_rate_radps=0.05, yaw_acc_radps2=0.0)
     for _ in range(10):
-        s1 = st.copy()
-        o1 = np.empty(K.N_OUT)
-        K.platform_step(par, TP, s1, ref, 1e-3, o1)
+        s1, o1 = _step(par, st, ref)
         s2, o2 = reference_step(par, TP, st, ref, 1e-3)
         np.testing.assert_allclose(o1, o2, rtol=1e-9, atol=1e-9)
         st = s1
@@ -461,30 +474,30 @@ def test_runs_an_mca_result_directly():
 
 
 def test_chunked_run_equals_one_pass():
-    """The state lives in an array owned by the simulation: running the record in two chunks,
-    carrying the state, gives exactly the one-pass result."""
-    from wmds.platform._dynamics import build_reference
-
+    """The state lives apart from the model: running the record in chunks, resuming from the
+    returned state, gives exactly the one-pass result (a chunk of one step included), also when
+    only every 10th step is recorded; the reference's differences and integrals continue too."""
     n = 1500
     t = np.arange(1, n + 1) * 1e-3
-    ref, dt = build_reference(t, {"a_cmd_x_mps2": np.full(n, 1.0), "a_cmd_y_mps2": np.sin(t),
-                                  "psi_rad": 0.1 * t**2})
-    par = pack_parameters(D, TYRE, PlatformParams(), dt)
-    st1 = initial_state(par, TP, steering_rad=0.3)
-    st2 = st1.copy()
-    whole = np.empty((n, K.N_OUT))
-    K.platform_run(par, TP, st1, ref, dt, 1, whole)
-    a = np.empty((700, K.N_OUT))
-    b = np.empty((n - 700, K.N_OUT))
-    K.platform_run(par, TP, st2, ref[:700], dt, 1, a)
-    K.platform_run(par, TP, st2, ref[700:], dt, 1, b)
-    np.testing.assert_array_equal(np.vstack([a, b]), whole)
-    np.testing.assert_array_equal(st1, st2)
-    # decimated recording keeps every n-th row of the full record
-    st3 = initial_state(par, TP, steering_rad=0.3)
-    dec = np.empty((n // 10, K.N_OUT))
-    K.platform_run(par, TP, st3, ref, dt, 10, dec)
-    np.testing.assert_array_equal(dec, whole[9::10])
+    ref = {"a_cmd_x_mps2": np.full(n, 1.0), "a_cmd_y_mps2": np.sin(t), "psi_rad": 0.1 * t**2}
+    for every in (1, 10):
+        start = MODEL.initial_state(steering_rad=0.3)
+        whole = MODEL.simulate(t, ref, start, record_every=every)
+        state, parts, tt = start, [], []
+        for a, b in ((0, 700), (700, 701), (701, 1023), (1023, n)):
+            part = MODEL.simulate(t[a:b], {k: v[a:b] for k, v in ref.items()}, state, record_every=every)
+            parts.append(np.column_stack([part[c] for c in PLATFORM_CHANNELS]))
+            tt.append(part.t_s)
+            state = part.state
+        np.testing.assert_array_equal(np.vstack(parts), np.column_stack([whole[c] for c in PLATFORM_CHANNELS]))
+        np.testing.assert_array_equal(np.concatenate(tt), whole.t_s)
+        np.testing.assert_array_equal(state.values, whole.state.values)
+    full = MODEL.simulate(t, ref, MODEL.initial_state(steering_rad=0.3))
+    dec = MODEL.simulate(t, ref, MODEL.initial_state(steering_rad=0.3), record_every=10)
+    np.testing.assert_array_equal(dec["x_m"], full["x_m"][9::10])
+    # a chunk that does not continue the state is refused
+    with pytest.raises(ParameterError, match="one step"):
+        MODEL.simulate(t[5:10], {k: v[5:10] for k, v in ref.items()}, whole.state)
 
 
 def test_params_are_validated():
@@ -524,7 +537,7 @@ def test_drive_torque_lag_and_power_envelope():
     re = float(np.mean(TYRE.forces(fz=M * G / 3, kappa=0.0, alpha=0.0, gamma=0.0, vx=v).Re))
     pt = D.powertrain
     f_r = M * (pt.resistance_k0_mps2 + pt.resistance_k1_per_s * speed)  # driving resistance
-    jw = 0.0421 * D.wheel_unit.drive.gear_ratio ** 2 + 0.15  # PlatformParams' default J_w
+    jw = 0.0421 * D.wheel_unit.drive.gear_ratio ** 2 + 0.15  # the design's default J_w (EMRAX rotor + wheel side)
     expected = (3 * p / speed - f_r) / (M + 3 * jw / re**2)
     np.testing.assert_allclose(res["a_x_mps2"][late], expected, rtol=0.03)
     assert res["a_x_mps2"][late].max() < 0.7 * 3.0
@@ -536,17 +549,18 @@ def test_coasting_and_resistance_in_kernel_equal_reference():
     design = D.model_copy(update={"powertrain": D.powertrain.model_copy(
         update={"resistance_k0_mps2": 0.3, "resistance_k1_per_s": 0.05})})
     for params in (PlatformParams(), PlatformParams(coast=True)):
-        par = pack_parameters(design, TYRE, params, 1e-3)
-        st = initial_state(par, TP, v_x_mps=2.0, v_y_mps=0.3, yaw_rate_radps=0.1, steering_rad=[0.0, 3.0, 0.2])
-        ref = np.array([0.5, 0.2, 2.1, 0.3, 0.0, 0.0, 0.0, 0.1, 0.0])
+        model = PlatformModel.from_design(design, tyre=TYRE, params=params)
+        par = model.parameter_array(1e-3)
+        st = model.initial_state(v_x_mps=2.0, v_y_mps=0.3, yaw_rate_radps=0.1, steering_rad=[0.0, 3.0, 0.2]).writable()
+        ref = K.REF.pack(a_ff_x_mps2=0.5, a_ff_y_mps2=0.2, v_x_mps=2.1, v_y_mps=0.3, x_m=0.0, y_m=0.0, psi_rad=0.0,
+                         yaw_rate_radps=0.1, yaw_acc_radps2=0.0)
         for _ in range(30):
-            s1 = st.copy()
-            o1 = np.empty(K.N_OUT)
-            K.platform_step(par, TP, s1, ref, 1e-3, o1)
+            s1, o1 = _step(par, st, ref)
             s2, o2 = reference_step(par, TP, st, ref, 1e-3)
             np.testing.assert_allclose(s1, s2, rtol=1e-9, atol=1e-9)
             np.testing.assert_allclose(o1, o2, rtol=1e-9, atol=1e-9)
             st = s1
+        wo = K.OUT.wheels + K.WHEEL_OUT.size * np.arange(3)
         if params.coast:
-            assert all(o1[K.NB + K.NW * i + 12] == 0.0 for i in range(3))  # torque_cmd
-        assert o1[K.NB + K.NW + 15] > 0.0  # wheel 2 rolls backwards: resistance torque positive
+            assert all(o1[wo + K.WHEEL_OUT.torque_cmd_nm] == 0.0)
+        assert o1[wo[1] + K.WHEEL_OUT.resist_nm] > 0.0  # wheel 2 rolls backwards: resistance torque positive

@@ -22,7 +22,7 @@ from wmds.surface import (
     track_coherence,
     wheel_track_heights,
 )
-from wmds.surface import _field
+from wmds.surface import _tiled as _field
 
 PHI0 = 1e-6  # m^3, ISO 8608 class A mean
 W_MIN = 2 * math.pi / 10.0  # test band: wavelengths 10 m ... 10 cm (7 layers)
@@ -171,6 +171,7 @@ def test_spline_tile_carries_the_exact_fourier_amplitudes(field):
 # --------------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_same_seed_same_heights_in_any_order_and_chunking():
     f1 = SurfaceField(PHI0, seed=11, omega_min=W_MIN, omega_max=W_MAX)
     rng = np.random.default_rng(2)
@@ -303,6 +304,7 @@ def cut_data(field):
     return {d: _cuts(field, d) for d in ("x", "y", "diagonal")}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("direction", ["x", "y", "diagonal"])
 def test_cut_psd_reproduces_phi_h(cut_data, direction):
     """Welch (Hann, 2048 points, 50 % overlap) over 12 cuts of 200 m: K = 12 * 8 = 96 segments,
@@ -335,6 +337,7 @@ def test_cut_psd_reproduces_phi_h(cut_data, direction):
     assert slope_theory == pytest.approx(-2.0, abs=0.05)
 
 
+@pytest.mark.slow
 def test_variance_matches_2d_band_integral(field, cut_data):
     """sigma^2 = 2 pi int S_2 k dk over the band = (pi/2) Phi0 (1/kmin - 1/kmax) for w = 2;
     a cut of length L estimates it with relative variance (2/L) 2 pi int S_1^2 dOmega / sigma^4
@@ -353,6 +356,7 @@ def test_variance_matches_2d_band_integral(field, cut_data):
     assert np.mean(z**2) > 1.3 * PHI0 * (1 / W_MIN - 1 / W_MAX)
 
 
+@pytest.mark.slow
 def test_coherence_of_parallel_tracks(field):
     """gamma = Re S_12 / sqrt(S_11 S_22) from 24 track pairs x 8 Welch segments; per bin the
     estimate scatters by ~ (1 - gamma^2) / sqrt(2 K) < 0.05, and a group of >= 10 bins averages
@@ -527,8 +531,8 @@ def test_translation_with_explicit_velocities(field):
     psi = np.full_like(t, heading)
     h, dh = wheel_track_heights(field, t, x, y, psi, WHEELS)
     h2, dh2 = wheel_track_heights(
-        field, t, x, y, psi, WHEELS, vx_m_s=np.full_like(t, v * math.cos(heading)),
-        vy_m_s=np.full_like(t, v * math.sin(heading)), yaw_rate_rad_s=np.zeros_like(t),
+        field, t, x, y, psi, WHEELS, v_x_mps=np.full_like(t, v * math.cos(heading)),
+        v_y_mps=np.full_like(t, v * math.sin(heading)), yaw_rate_radps=np.zeros_like(t),
     )
     np.testing.assert_array_equal(h, h2)
     np.testing.assert_allclose(dh, dh2, rtol=1e-9, atol=1e-12)  # linear motion: gradient is exact

@@ -12,22 +12,22 @@ import wmds
 from wmds.tyre import PARAMETER_INDEX, MagicFormula, read_tir
 from wmds.tyre._kernels import mf52_all, mf52_forces
 
-REF = Path(__file__).resolve().parents[2] / "shared" / "reference" / "mfeval"
-needs_ref = pytest.mark.skipif(not (REF / "mf52_points.json").is_file(), reason="../shared/reference absent")
+REF = Path(__file__).resolve().parent / "data" / "mfeval"  # vendored, see tests/data/mfeval/README.md
+needs_ref = pytest.mark.skipif(not (REF / "mf52_points.json").is_file(), reason="tests/data/mfeval absent")
 OUT = ("Fx", "Fy", "Mz", "Mx", "My", "Kxk", "Kya", "sigmax", "sigmay", "Re", "mux", "muy")
 
 
 @pytest.fixture(scope="module")
 def ref_tyre() -> MagicFormula:
     if not (REF / "MagicFormula52_Parameters.tir").is_file():
-        pytest.skip("../shared/reference absent")
+        pytest.skip("tests/data/mfeval absent")
     return MagicFormula.from_tir(REF / "MagicFormula52_Parameters.tir")
 
 
 @pytest.fixture(scope="module")
 def points() -> list[dict]:
     if not (REF / "mf52_points.json").is_file():
-        pytest.skip("../shared/reference absent")
+        pytest.skip("tests/data/mfeval absent")
     return json.loads((REF / "mf52_points.json").read_text())["points"]
 
 

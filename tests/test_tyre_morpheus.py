@@ -7,7 +7,7 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from wmds.tyre import MagicFormula, read_tir
+from wmds.tyre import MagicFormula, VerticalCharacteristic, read_tir
 
 FZ0 = 1302.0 * 9.80665 / 3  # static load per wheel, N
 
@@ -72,7 +72,7 @@ def test_default_tyre_of_a_design_follows_its_radius_and_friction():
     fz = 4260.0
     r = mf.forces(fz, 0.0, 0.0, 0.0, 5.0)
     # a free-rolling wheel's effective radius lies between the loaded and the unloaded radius
-    deflection = fz / spec.linearised_stiffness_npm(fz)
+    deflection = fz / VerticalCharacteristic.of(spec).stiffness_npm(fz)
     assert spec.radius_m - deflection <= float(r.Re) <= spec.radius_m
     peak = max(abs(float(mf.forces(fz, k, 0.0, 0.0, 5.0).Fx)) for k in np.linspace(0.0, 0.5, 101))
     assert peak / fz == pytest.approx(spec.peak_friction, rel=0.05)

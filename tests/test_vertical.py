@@ -71,10 +71,11 @@ def test_raised_floor_under_wheel_1_lifts_and_pitches_nose_up():
 
 def test_free_decay_frequency_in_the_nonlinear_model():
     """Small initial heave: damped frequency f_n sqrt(1 - zeta^2) from the zero crossings."""
-    model = VerticalModel(P, DT)
-    model.reset([1e-5, 0, 0, 0, 0, 0])
-    rows = model.step(np.zeros((3000, 3)))
-    z = rows[:, 0]
+    model = VerticalModel(P)
+    t = np.arange(3000) * DT
+    zero = np.zeros(t.size)
+    rows = model.simulate(t, {"h1_m": zero, "h2_m": zero, "h3_m": zero}, model.initial_state(z_m=1e-5))
+    z = rows["z_m"]
     crossings = np.flatnonzero(np.diff(np.sign(z)) != 0)
     # sub-sample crossing times by linear interpolation
     tc = (crossings + z[crossings] / (z[crossings] - z[crossings + 1])) * DT
@@ -101,6 +102,7 @@ def test_small_amplitude_nonlinear_equals_linear_state_space():
         assert err < 2e-3, (name, err)  # quadratic tyre term ~ c1 dh / c2 ~ 1e-4 at 1e-7 m
 
 
+@pytest.mark.slow
 def test_kernel_against_scipy_solve_ivp_on_the_nonlinear_model():
     """Larger floor (1 mm) where the quadratic characteristic matters: RK4 at 1 ms against an
     adaptive solver with tight tolerances on the same (piecewise linear) input."""
@@ -145,14 +147,31 @@ def test_contact_loss_on_a_large_step_down():
 
 
 def test_chunked_equals_whole():
+    """Resuming from a returned state equals one pass, with given rates and with the default
+    (slope) rates, whatever the chunk boundaries (a chunk of one sample included)."""
     h = _random_floor(4000, 1e-3, seed=5)
-    whole = VerticalModel(P, DT).step(h)
     hd = np.gradient(h, DT, axis=0)
-    model = VerticalModel(P, DT)
-    parts = [model.step(h[a:b], hd[a:b]) for a, b in ((0, 1000), (1000, 1001), (1001, 2600), (2600, 4000))]
-    again = VerticalModel(P, DT).step(h, hd)
-    assert np.array_equal(np.vstack(parts), again)
-    assert whole.shape == again.shape
+    t = np.arange(4000) * DT
+    model = VerticalModel(P)
+
+    def inputs(a, b, rates):
+        u = {f"h{i + 1}_m": h[a:b, i] for i in range(3)}
+        if rates:
+            u.update({f"h_dot{i + 1}_mps": hd[a:b, i] for i in range(3)})
+        return u
+
+    for rates in (True, False):
+        whole = model.simulate(t, inputs(0, 4000, rates))
+        state, parts = None, []
+        for a, b in ((0, 1000), (1000, 1001), (1001, 2600), (2600, 4000)):
+            r = model.simulate(t[a:b], inputs(a, b, rates), state, dt_s=DT)
+            parts.append(np.column_stack([r[c] for c in whole.names]))
+            state = r.state
+        assert np.array_equal(np.vstack(parts), np.column_stack([whole[c] for c in whole.names]))
+        np.testing.assert_array_equal(state.values, whole.state.values)
+    # the array shortcut is the same model
+    again = simulate_vertical(P, t, h, hd)
+    assert np.array_equal(again["z_m"], model.simulate(t, inputs(0, 4000, True))["z_m"])
 
 
 def test_head_sees_pitch_as_horizontal_acceleration():

@@ -53,12 +53,13 @@ def test_identification_recovers_the_damping_of_a_simulated_platform():
     Hilbert envelope the damping ratio 0.10 that the identification did not see."""
     p = VerticalParams.from_design(load_design("morpheus-vd2019"))
     heave = modes(p)[0]
-    model = VerticalModel(p, 1 / FS)
+    model = VerticalModel(p)
     rng = np.random.default_rng(1)
     trials = []
+    t = np.arange(3000) / FS
+    floor = {name: np.zeros(t.size) for name in ("h1_m", "h2_m", "h3_m")}
     for _ in range(6):
-        model.reset([1e-4, 0, 0, 0, 0, 0])
-        acc = model.step(np.zeros((3000, 3)))[:, 6]
+        acc = model.simulate(t, floor, model.initial_state(z_m=1e-4))["z_acc_mps2"]
         trials.append(acc + rng.normal(0, 0.02 * np.abs(acc).max(), acc.size))
     mean = np.mean(trials, axis=0)
     f = natural_frequency_psd(mean, FS, band_hz=(2.0, 30.0))

@@ -7,6 +7,8 @@ from typing import Annotated, Optional
 
 import typer
 
+from wmds._cli_common import JsonOpt, err, out, print_json
+
 
 def _ms(x: float | None) -> str:
     return "   -  " if x is None else f"{x * 1e3:6.1f}"  # None: not reached (or not measurable)
@@ -25,7 +27,7 @@ def register(app: typer.Typer) -> None:
         quick: Annotated[bool, typer.Option("--quick", help="Reduced campaign (every case, fewer conditions).")
                          ] = False,
         out_file: Annotated[Optional[Path], typer.Option("--out", help="Also write the JSON result here.")] = None,
-        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+        as_json: JsonOpt = False,
     ) -> None:
         """Acceleration-cue latency: IACL_50% and IACL_gain per case on the virtual prototype,
         the worst case, the verdict against the limits and the comparison with passenger cars."""
@@ -34,7 +36,6 @@ def register(app: typer.Typer) -> None:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
         from wmds._io import atomic_write_text, json_default
-        from wmds.cli import _print_json, err, out
         from wmds.design import load_design
         from wmds.latency import latency_study
 
@@ -47,37 +48,38 @@ def register(app: typer.Typer) -> None:
                 bar.update(task, completed=done, total=total, description=f"latency: {label}")
 
             result = latency_study(d, quick=quick, progress=step)
+        data = result.to_dict()
         if out_file is not None:
-            atomic_write_text(out_file, json.dumps(result, indent=2, allow_nan=False, default=json_default) + "\n")
+            atomic_write_text(out_file, json.dumps(data, indent=2, allow_nan=False, default=json_default) + "\n")
         if as_json:
-            _print_json(result)
+            print_json(data)
             return
-        out.print(f"[bold]acceleration-cue latency[/] of {d.name} ({len(result['cases'])} conditions x "
-                  f"{result['repetitions']} noisy repetitions, {'quick' if quick else 'full'} campaign)")
+        out.print(f"[bold]acceleration-cue latency[/] of {d.name} ({len(result.cases)} conditions x "
+                  f"{result.repetitions} noisy repetitions, {'quick' if quick else 'full'} campaign)")
         out.print("  case   campaign direction     A m/s^2  v m/s  misal.  IACL50 mean/max ms  IACLgain mean/max ms")
-        for e in result["cases"]:
-            out.print(f"  {e['case']:6s} {e['campaign']:8s} {e['direction']:12s} {e['amplitude_mps2']:7.2f} "
-                      f"{e['speed_mps']:6.2f} {e['misalignment_deg']:5.0f}deg  {_ms(e['iacl50_s'])} "
-                      f"{_ms(e['iacl50_max_s'])}      {_ms(e['iaclgain_s'])} {_ms(e['iaclgain_max_s'])}")
-        v = result["verdict"]
-        out.print(f"  worst case {result['worst_case']}: IACL_50% {_ms(result['worst_iacl50_s']).strip()} ms "
-                  f"(limit {v['iacl50_limit_s'] * 1e3:.0f}, margin {_margin_ms(v['iacl50_margin_s'])}); "
-                  f"IACL_gain {_ms(result['worst_iaclgain_s']).strip()} ms in {result['worst_gain_case']} "
-                  f"(limit {v['iaclgain_limit_s'] * 1e3:.0f}, margin {_margin_ms(v['iaclgain_margin_s'])})")
-        for nr in v["not_reached"]:
-            out.print(f"  [red]not reached[/]: {nr['case']} {nr['direction']} {nr['kind']} "
-                      f"{nr['amplitude_mps2']:g} m/s^2 at {nr['speed_mps']:g} m/s, peak {nr['peak_mps2']:.2f} m/s^2 "
-                      f"({nr['repetitions_reached']} of {result['repetitions']} repetitions reached both levels)")
-        lo = v["lower_limit"]
-        out.print(f"  verdict: {'[green]PASS[/]' if v['pass'] else '[red]FAIL[/]'} (upper limits); lower limit "
-                  f"(visual latency {lo['visual_latency_s'] * 1e3:.0f} ms): fastest cue (unfiltered) "
-                  f"{_ms(lo['fastest_iaclgain_s']).strip()} ms, margin {_margin_ms(lo['margin_s'])} ms "
-                  f"{'ok' if lo['pass'] else '(the motion cue can lead the visual one)'}")
-        out.print(f"  90 deg steering step: {result['steer_90deg_step_s'] * 1e3:.0f} ms time-optimal, "
-                  f"{_ms(result['steer_90deg_measured_s']).strip()} ms simulated "
-                  f"(full-scale requirement {result['steer_90deg_requirement_s'] * 1e3:.0f} ms)")
+        for e in result.cases:
+            out.print(f"  {e.case:6s} {e.campaign:8s} {e.direction:12s} {e.amplitude_mps2:7.2f} "
+                      f"{e.speed_mps:6.2f} {e.misalignment_deg:5.0f}deg  {_ms(e.iacl50_s)} "
+                      f"{_ms(e.iacl50_max_s)}      {_ms(e.iaclgain_s)} {_ms(e.iaclgain_max_s)}")
+        v = result.verdict
+        out.print(f"  worst case {result.worst_case}: IACL_50% {_ms(result.worst_iacl50_s).strip()} ms "
+                  f"(limit {v.iacl50_limit_s * 1e3:.0f}, margin {_margin_ms(v.iacl50_margin_s)}); "
+                  f"IACL_gain {_ms(result.worst_iaclgain_s).strip()} ms in {result.worst_gain_case} "
+                  f"(limit {v.iaclgain_limit_s * 1e3:.0f}, margin {_margin_ms(v.iaclgain_margin_s)})")
+        for nr in v.not_reached:
+            out.print(f"  [red]not reached[/]: {nr.case} {nr.direction} {nr.kind} "
+                      f"{nr.amplitude_mps2:g} m/s^2 at {nr.speed_mps:g} m/s, peak {nr.peak_mps2:.2f} m/s^2 "
+                      f"({nr.repetitions_reached} of {result.repetitions} repetitions reached both levels)")
+        lo = v.lower_limit
+        out.print(f"  verdict: {'[green]PASS[/]' if v.passed else '[red]FAIL[/]'} (upper limits); lower limit "
+                  f"(visual latency {lo.visual_latency_s * 1e3:.0f} ms): fastest cue (unfiltered) "
+                  f"{_ms(lo.fastest_iaclgain_s).strip()} ms, margin {_margin_ms(lo.margin_s)} ms "
+                  f"{'ok' if lo.passed else '(the motion cue can lead the visual one)'}")
+        out.print(f"  90 deg steering step: {result.steer_90deg_step_s * 1e3:.0f} ms time-optimal, "
+                  f"{_ms(result.steer_90deg_measured_s).strip()} ms simulated "
+                  f"(full-scale requirement {result.steer_90deg_requirement_s * 1e3:.0f} ms)")
         out.print("  passenger cars (IACL_50% accelerating): condition, EV, ICE, WMDS")
-        for r in result["comparison"]["rows"]:
-            out.print(f"    {r['condition']:20s} {r['electric_iacl50_s'] * 1e3:4.0f} ms {r['electric_vehicle']:14s} "
-                      f"{r['combustion_iacl50_s'] * 1e3:4.0f} ms {r['combustion_vehicle']:20s} "
-                      f"{_ms(r['wmds_iacl50_s'])} ms")
+        for r in result.comparison.rows:
+            out.print(f"    {r.condition:20s} {r.electric_iacl50_s * 1e3:4.0f} ms {r.electric_vehicle:14s} "
+                      f"{r.combustion_iacl50_s * 1e3:4.0f} ms {r.combustion_vehicle:20s} "
+                      f"{_ms(r.wmds_iacl50_s)} ms")

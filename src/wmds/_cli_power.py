@@ -8,56 +8,8 @@ from typing import Annotated, Optional
 
 import typer
 
+from wmds._cli_common import JsonOpt, err, out, print_json
 from wmds._errors import ParameterError
-
-EXPERIMENTS = ("coasting", "holding", "acceleration")
-
-
-def _identify(experiment: str, file: Path | None, virtual: bool, design, map_out: Path | None) -> dict:
-    """Run one identification experiment; JSON-ready result."""
-    from wmds.powertrain import EfficiencyMap
-    from wmds.powertrain import _identify as idf
-
-    if experiment not in EXPERIMENTS:
-        raise ParameterError(f"--experiment {experiment!r}: choose one of {', '.join(EXPERIMENTS)}")
-    if (file is None) == (not virtual):
-        raise ParameterError("give either a measured CSV FILE or --virtual (simulate the experiment)")
-    log = idf.read_log(file, experiment) if file is not None else None
-    source = str(file) if file is not None else f"virtual prototype ({design.name})"
-    pt = design.powertrain
-    res: dict = {"experiment": experiment, "source": source, "design": design.name}
-    if experiment == "coasting":
-        log = log if log is not None else idf.run_coasting(design)
-        m_rot = idf.virtual_rotating_mass_kg(design) if virtual else idf.rotating_mass_kg(design)
-        fit = idf.identify_coasting(log, mass_kg=design.platform.mass_kg, rotating_mass_kg=m_rot)
-        res.update(fit)
-        if virtual:
-            res["true_k0_mps2"], res["true_k1_per_s"] = pt.resistance_k0_mps2, pt.resistance_k1_per_s
-    elif experiment == "holding":
-        log = log if log is not None else idf.run_holding(design)
-        res.update(idf.identify_holding(log))
-        if virtual:
-            from wmds.powertrain import holding_coefficients
-            res["true_p2_w_per_nm2"], res["true_p1_w_per_nm"], res["true_p0_w"] = holding_coefficients(design)
-    else:
-        log = log if log is not None else idf.run_acceleration(design)
-        # the grid of the design's loss-model map (for --virtual also the reference: the loss model is the truth)
-        grid = EfficiencyMap.for_design(design.model_copy(
-            update={"powertrain": pt.model_copy(update={"efficiency_map": "loss-model"})}))
-        # the controller's idle power is booked apart from the map (no efficiency): subtract it
-        emap, ok = idf.identify_efficiency_map(log, grid.speed_radps, grid.torque_nm, idle_w=pt.controller_loss_w)
-        res.update({"grid_points": int(ok.size), "identified_points": int(ok.sum()),
-                    "speed_radps": emap.speed_radps.tolist(), "torque_nm": emap.torque_nm.tolist(),
-                    "efficiency": emap.efficiency.tolist(), "identified": ok.tolist(),
-                    "max_efficiency": float(emap.efficiency[ok].max())})
-        if virtual:
-            import numpy as np
-            err = np.abs(emap.efficiency - grid.efficiency)[ok & (grid.torque_nm[None, :] >= 0.05 * grid.torque_nm[-1])]
-            res["max_abs_error_vs_loss_model_map_above_5pct_torque"] = float(err.max()) if err.size else None
-        if map_out is not None:
-            emap.write_csv(map_out)
-            res["map_file"] = str(map_out)
-    return res
 
 
 def register(app: typer.Typer) -> None:
@@ -75,18 +27,18 @@ def register(app: typer.Typer) -> None:
         design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
         map_out: Annotated[Optional[Path], typer.Option(
             "--map-out", help="acceleration: write the identified map CSV here.")] = None,
-        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+        as_json: JsonOpt = False,
     ) -> None:
         """Identify driving resistance (coasting), steering holding power (holding) or the
         drive efficiency map (acceleration, Table 6.1) from a CSV log or the virtual prototype."""
-        from wmds.cli import _print_json, err, out
         from wmds.design import load_design
+        from wmds.powertrain import identify_experiment
 
         d = load_design(design)
         with err.status(f"{experiment} experiment", spinner="dots") if not as_json else nullcontext():
-            res = _identify(experiment, file, virtual, d, map_out)
+            res = identify_experiment(d, experiment, file=file, virtual=virtual, map_out=map_out)
         if as_json:
-            _print_json(res)
+            print_json(res)
             return
         out.print(f"[bold]{experiment}[/] from {res['source']}")
         if experiment == "coasting":
@@ -111,14 +63,13 @@ def register(app: typer.Typer) -> None:
             "--session-h", help="Required session length, h [default: wmds.studies.SESSION_H_DEFAULT, 4 h].")] = None,
         accumulator: Annotated[Optional[str], typer.Option(
             help="Accumulator model: circuit | ideal (default: the design's).")] = None,
-        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+        as_json: JsonOpt = False,
     ) -> None:
         """Energy study: power per consumer, energy per hour, state of charge, run time and the
         energy criterion (a session of --session-h hours)."""
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
         from wmds import scenario
-        from wmds.cli import _print_json, err, out
         from wmds.design import load_design
         from wmds.studies import SESSION_H_DEFAULT, energy_study
 
@@ -147,13 +98,12 @@ def register(app: typer.Typer) -> None:
                 bar.update(task, completed=1 + done, description=nxt)
 
             study = energy_study(d, motion, scale=scale, session_h=session_h, progress=step)
-        s = {**study.summary, "scenario": scenario_src}
-        if scenario_src == "urban":
-            s.update({"minutes": minutes, "seed": seed})
+        summary = study.summary
         if as_json:
-            _print_json(s)
+            extra = {"scenario": scenario_src, **({"minutes": minutes, "seed": seed} if scenario_src == "urban" else {})}
+            print_json({**summary.to_dict(), **extra})
             return
-        c = s["energy_criterion"]
+        s, c = summary.energy, summary.energy_criterion  # the powertrain's summary (keys with units)
         out.print(f"[bold]wmds energy[/] {d.name}, {scenario_src} {s['duration_s'] / 60:.1f} min at s = {scale:g} "
                   f"({s['accumulator_model']} accumulator)")
         out.print(f"  energy {s['energy_kwh']:.3f} kWh, {s['energy_per_hour_kwh']:.2f} kWh/h; mean power "
@@ -161,8 +111,8 @@ def register(app: typer.Typer) -> None:
         by = s["energy_by_consumer_kwh"]
         out.print("  by consumer: " + ", ".join(f"{k} {v:.3f} kWh" for k, v in by.items())
                   + f"; recuperated {s['recuperated_kwh']:.3f} kWh, losses {s['losses_kwh']:.3f} kWh")
-        rt = c["run_time_h"]
-        verdict = "[green]PASSED[/]" if c["passed"] else "[red]FAILED[/]"
-        out.print(f"  run time full to empty {rt:.2f} h vs session {c['session_h']:g} h: {verdict} "
-                  f"(margin {c['margin_h']:+.2f} h, {c['margin_ratio']:+.0%})" if rt is not None
+        rt = c.run_time_h
+        verdict = "[green]PASSED[/]" if c.passed else "[red]FAILED[/]"
+        out.print(f"  run time full to empty {rt:.2f} h vs session {c.session_h:g} h: {verdict} "
+                  f"(margin {c.margin_h:+.2f} h, {c.margin_ratio:+.0%})" if rt is not None
                   else f"  the run did not discharge the accumulator: {verdict}")

@@ -8,6 +8,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from wmds._cli_common import JsonOpt, err, out, print_json
 from wmds._errors import ParameterError
 
 
@@ -45,14 +46,14 @@ def register(app: typer.Typer) -> None:
         out_dir: Annotated[Optional[Path], typer.Option(
             "--out", help="Folder for points/, scaling.json, scaling.csv, scaling.png; reruns reuse "
                           "finished points.")] = None,
-        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+        as_json: JsonOpt = False,
     ) -> None:
         """Scaling study: platform |a| and |v| (max, q90, mean), power and energy versus s, with
         power-law fits Q(s) = Q(1) s^p."""
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-        from wmds.cli import _print_json, err, out
         from wmds.design import load_design
+        from wmds.report import write_scaling_figure
         from wmds.scenario import VehicleMotion
         from wmds.studies import scaling_study
 
@@ -80,30 +81,32 @@ def register(app: typer.Typer) -> None:
 
             result = scaling_study(d, scales=scale_list, minutes=minutes, seeds=seeds, motions=motions,
                                    out_dir=out_dir, progress=step)
+        if out_dir is not None:
+            write_scaling_figure(result, out_dir / "scaling.png")
         if as_json:
-            _print_json(result)
+            print_json(result.to_dict())
             return
-        out.print(f"[bold]wmds scaling[/] design [cyan]{result['design']}[/], {len(result['drives'])} drive(s), "
-                  f"{result['points_computed']} point(s) simulated, {result['points_reused']} reused, "
-                  f"{result['elapsed_s']:.1f} s" + (f" -> {out_dir}" if out_dir else ""))
+        out.print(f"[bold]wmds scaling[/] design [cyan]{result.design}[/], {len(result.drives)} drive(s), "
+                  f"{result.points_computed} point(s) simulated, {result.points_reused} reused, "
+                  f"{result.elapsed_s:.1f} s" + (f" -> {out_dir}" if out_dir else ""))
         head = "  s     " + " ".join(f"{k:>11s}" for k in ("a_max", "a_q90", "a_mean", "v_max", "v_q90", "v_mean"))
         out.print(head + "   (median of drives; m/s^2, m/s)")
         keys = ["accel_max_mps2", "accel_q90_mps2", "accel_mean_mps2", "speed_max_mps", "speed_q90_mps",
                 "speed_mean_mps"]
-        for j, s in enumerate(result["scales"]):
-            out.print(f"  {s:<5g} " + " ".join(f"{result[k]['median'][j]:11.3f}" for k in keys))
-        for name, fit in result["slopes"].items():
-            if fit["slope"] is None:
+        for j, s in enumerate(result.scales):
+            out.print(f"  {s:<5g} " + " ".join(f"{getattr(result, k).median[j]:11.3f}" for k in keys))
+        for name, fit in result.slopes.items():
+            if fit.slope is None:
                 out.print(f"  {name:11s} no fit (needs two or more scales)")
-            elif fit["ci95_low"] is None:
-                out.print(f"  {name:11s} p = {fit['slope']:.3f}")
+            elif fit.ci95_low is None:
+                out.print(f"  {name:11s} p = {fit.slope:.3f}")
             else:
-                out.print(f"  {name:11s} p = {fit['slope']:.3f}  95 % CI [{fit['ci95_low']:.3f}, "
-                          f"{fit['ci95_high']:.3f}]")
-        if result["power"] is None:
-            out.print(f"  power: {result['power_note']}")
+                out.print(f"  {name:11s} p = {fit.slope:.3f}  95 % CI [{fit.ci95_low:.3f}, "
+                          f"{fit.ci95_high:.3f}]")
+        if result.power is None:
+            out.print(f"  power: {result.power_note}")
         else:
-            pw = result["power"]
-            for j, s in enumerate(result["scales"]):
-                out.print(f"  s = {s:<5g} peak power {pw['peak_power_w']['median'][j] / 1e3:8.2f} kW, "
-                          f"energy {pw['energy_per_hour_kwh']['median'][j]:7.3f} kWh/h")
+            pw = result.power
+            for j, s in enumerate(result.scales):
+                out.print(f"  s = {s:<5g} peak power {pw.peak_power_w.median[j] / 1e3:8.2f} kW, "
+                          f"energy {pw.energy_per_hour_kwh.median[j]:7.3f} kWh/h")

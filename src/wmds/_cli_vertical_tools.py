@@ -17,6 +17,8 @@ from typing import Annotated, Any, Optional
 import numpy as np
 import typer
 
+from wmds._cli_common import JsonOpt, out, print_json
+
 from wmds._errors import InputFileError, ParameterError
 
 
@@ -107,10 +109,9 @@ def register(vertical_app: typer.Typer) -> None:
         seed: Annotated[int, typer.Option(help="--virtual: seed of floors and noise.")] = 0,
         floor: Annotated[str, typer.Option(help="--virtual: surface (2-D field) or tracks (1-D profiles).")] = "surface",
         bar_height: Annotated[float, typer.Option(help="--virtual: bar height, m.")] = 0.03,
-        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+        as_json: JsonOpt = False,
     ) -> None:
         """Identify natural frequency and damping (or the static tyre fit) from measurements."""
-        from wmds.cli import _print_json, out
 
         if virtual:
             result = _virtual(design, speeds, trials, seed, floor, bar_height, pre_s, post_s, progress=not as_json)
@@ -121,7 +122,7 @@ def register(vertical_app: typer.Typer) -> None:
                 raise ParameterError(f"--experiment {experiment!r}: use bar, static or psd")
             result = _identify_file(file, experiment, column, sample_rate, pre_s, post_s, load_n)
         if as_json:
-            _print_json(result)
+            print_json(result)
             return
         _print_text(out, result)
 
@@ -138,11 +139,10 @@ def register(vertical_app: typer.Typer) -> None:
         heading: Annotated[float, typer.Option(help="Direction of the run, rad (0: along +x).")] = 0.0,
         sample_rate: Annotated[Optional[float], typer.Option("--sample-rate", help="Hz, if the file has no t_s.")] = None,
         third_octaves: Annotated[bool, typer.Option("--third-octaves", help="Third-octave instead of octave bands.")] = False,
-        as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")] = False,
+        as_json: JsonOpt = False,
     ) -> None:
         """Simulate a measured floor and compare band r.m.s. and total-vibration-value distribution
         with the measured trials (05-vertical.md)."""
-        from wmds.cli import _print_json, out
         from wmds.design import load_design
         from wmds.surface import GridSurface
         from wmds.vertical import VerticalParams, validate_on_floor
@@ -155,7 +155,7 @@ def register(vertical_app: typer.Typer) -> None:
                                    fraction=3 if third_octaves else 1)
         result = {"design": d.name, "floor_file": str(floor_file), "trials_file": str(trials_file), **result}
         if as_json:
-            _print_json(result)
+            print_json(result)
             return
         out.print(f"{d.name} over {floor_file} at {speed:g} m/s against {result['trials']} measured trial(s):")
         for name, share in result["share_inside_range"].items():

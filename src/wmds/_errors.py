@@ -22,3 +22,11 @@ class InputFileError(WmdsError, ValueError):
 
 class ParameterError(WmdsError, ValueError):
     """A function or command argument is out of its allowed range."""
+
+
+class ChannelError(ParameterError, KeyError):
+    """A named signal or state field that does not exist (also a ``KeyError``, so mapping-style
+    code can catch it as such)."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0]) if self.args else ""

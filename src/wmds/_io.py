@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from wmds._errors import InputFileError
+from wmds._validate import MEASURED_STEP_RTOL, time_vector
 
 
 @contextlib.contextmanager
@@ -160,30 +161,16 @@ def read_table(
 
 
 def check_time_vector(t: np.ndarray, *, source: str = "t_s") -> float:
-    """Check a time vector is strictly increasing and uniformly sampled; return the step.
+    """Check a measured time (or position) column: strictly increasing and uniformly sampled
+    within 1 % of the median step (``wmds._validate.MEASURED_STEP_RTOL``); return the median step.
 
     Raises
     ------
     InputFileError
         If time does not increase, or the sampling varies by more than 1 % of the median step.
     """
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2:
-        raise InputFileError(f"{source}: needs at least two time samples.")
-    dt = np.diff(t)
-    if np.any(dt <= 0):
-        i = int(np.flatnonzero(dt <= 0)[0])
-        raise InputFileError(
-            f"{source}: time must increase strictly; it does not between rows {i + 1} and {i + 2} "
-            f"(t = {t[i]!r}, {t[i + 1]!r})."
-        )
-    step = float(np.median(dt))
-    if np.max(np.abs(dt - step)) > 0.01 * step:
-        raise InputFileError(
-            f"{source}: sampling is not uniform (steps from {dt.min():.6g} to {dt.max():.6g} s); "
-            "resample to a constant step first."
-        )
-    return step
+    arr, _ = time_vector(t, name=source, rtol=MEASURED_STEP_RTOL, error=InputFileError)
+    return float(np.median(np.diff(arr)))
 
 
 def json_default(obj):

@@ -14,9 +14,10 @@ from pathlib import Path
 from typing import Annotated, Any, Optional
 
 import typer
-from rich.console import Console
 from rich.text import Text
 
+from wmds import _cli_latency, _cli_power, _cli_scaling, _cli_vertical_tools
+from wmds._cli_common import JsonOpt, err, out, print_json
 from wmds._errors import ParameterError, WmdsError
 from wmds._io import json_default
 
@@ -40,14 +41,6 @@ app.add_typer(vibration_app, name="vibration")
 vertical_app = typer.Typer(help="Vertical dynamics of the tyre-sprung platform.", no_args_is_help=True)
 app.add_typer(vertical_app, name="vertical")
 
-out = Console(soft_wrap=True)
-err = Console(stderr=True)
-
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")]
-
-
-def _print_json(data: Any) -> None:
-    sys.stdout.write(json.dumps(data, indent=2, allow_nan=False, default=json_default) + "\n")
 
 
 # --------------------------------------------------------------------------------------------
@@ -67,46 +60,50 @@ def run(
 
     summary = run_main_job(design, out_dir, seed=seed, progress=not as_json)
     if as_json:
-        _print_json(summary)
+        print_json(summary.to_dict())
         return
-    floor = summary["floor"]
-    out.print(f"[bold]wmds run[/] design [cyan]{summary['design']}[/] -> {out_dir}/report.html")
+    floor = summary.floor
+    out.print(f"[bold]wmds run[/] design [cyan]{summary.design}[/] -> {out_dir}/report.html")
     out.print(
-        f"  default floor: roughness {floor['roughness_coefficient_m3'] * 1e6:.3g} cm^3 "
-        f"(class {floor['iso8608_class']}), estimated {floor['estimated_roughness_coefficient_m3'] * 1e6:.3g} cm^3, "
-        f"depth gauge 4 m mean {floor['depth_gauge_4m_mean_m'] * 1e3:.2f} mm"
+        f"  default floor: roughness {floor.roughness_coefficient_m3 * 1e6:.3g} cm^3 "
+        f"(class {floor.iso8608_class}), estimated {floor.estimated_roughness_coefficient_m3 * 1e6:.3g} cm^3, "
+        f"depth gauge 4 m mean {floor.depth_gauge_4m_mean_m * 1e3:.2f} mm"
     )
-    rel = summary["depth_gauge_relation"]
+    rel = summary.depth_gauge_relation
     out.print(
-        f"  depth gauge relation: d = {rel['coefficient']:.4g} * Phi^{rel['exponent']:.3g}; "
-        f"asphalt (2 mm) ~ {rel['asphalt_roughness_coefficient_m3'] * 1e6:.3g} cm^3"
+        f"  depth gauge relation: d = {rel.relation.coefficient:.4g} * Phi^{rel.relation.exponent:.3g}; "
+        f"asphalt (2 mm) ~ {rel.asphalt_roughness_coefficient_m3 * 1e6:.3g} cm^3"
     )
-    hor = summary["horizontal"]
+    hor = summary.horizontal
     out.print(
-        f"  urban drive {hor['minutes']:g} min at s = {hor['scale']:g}: tracking r.m.s. {hor['tracking_rms_mps2']:.3f} m/s^2, "
-        f"max friction use {hor['max_friction_utilisation']:.2f}, farthest {hor['max_distance_from_origin_m']:.1f} m"
-        + (" (left the driving area)" if hor["left_driving_area"] else "")
+        f"  urban drive {hor.minutes:g} min at s = {hor.scale:g}: tracking r.m.s. {hor.tracking_rms_mps2:.3f} m/s^2, "
+        f"max friction use {hor.max_friction_utilisation:.2f}, farthest {hor.max_distance_from_origin_m:.1f} m"
+        + (" (left the driving area)" if hor.left_driving_area else "")
     )
-    ver = summary["vertical"]
-    acc = ver["acceptable"]
+    ver = summary.vertical
+    acc = ver.acceptable
     out.print(
-        f"  vertical: on the default floor a_v reaches {ver['a_v_max_mps2']:.3g} m/s^2 (above "
-        f"{ver['threshold_mps2']:g} m/s^2 {ver['share_above_threshold']:.0%} of the time); acceptable floor at "
-        f"s = {acc['scale']:g}: {acc['roughness_coefficient_m3'] * 1e6:.3g} cm^3, depth gauge "
-        f"{acc['depth_gauge_4m_m'] * 1e3:.3g} mm, class {acc['iso8608_class']}; asphalt (2 mm) is "
-        + ("acceptable" if acc["asphalt"]["acceptable"] else "too rough")
+        f"  vertical: on the default floor a_v reaches {ver.a_v_max_mps2:.3g} m/s^2 (above "
+        f"{ver.threshold_mps2:g} m/s^2 {ver.share_above_threshold:.0%} of the time); acceptable floor at "
+        f"s = {acc.scale:g}: {acc.roughness_coefficient_m3 * 1e6:.3g} cm^3, depth gauge "
+        f"{acc.depth_gauge_4m_m * 1e3:.3g} mm, class {acc.iso8608_class}; asphalt (2 mm) is "
+        + ("acceptable" if acc.asphalt.acceptable else "too rough")
     )
-    en, lat = summary["energy"], summary["latency"]
+    en, lat = summary.energy, summary.latency
     out.print(
-        f"  energy: {en['energy_per_hour_kwh']:.2f} kWh per hour, peak {en['peak_power_w'] / 1e3:.1f} kW, run time "
-        + (f"{en['run_time_h']:.2f} h" if en["run_time_h"] is not None else "beyond the drive")
-        + f" (criterion {en['session_h']:g} h)"
+        f"  energy: {en.energy_per_hour_kwh:.2f} kWh per hour, peak {en.peak_power_w / 1e3:.1f} kW, run time "
+        + (f"{en.run_time_h:.2f} h" if en.run_time_h is not None else "beyond the drive")
+        + f" (criterion {en.session_h:g} h)"
     )
     out.print(
-        f"  latency: worst case {lat['worst_case']}, IACL_50% {lat['worst_iacl50_s'] * 1e3:.0f} ms, IACL_gain "
-        f"{lat['worst_iaclgain_s'] * 1e3:.0f} ms: " + ("passed" if lat["verdict"]["pass"] else "FAILED")
+        f"  latency: worst case {lat.worst_case}, IACL_50% {_ms_or_not_reached(lat.worst_iacl50_s)}, IACL_gain "
+        f"{_ms_or_not_reached(lat.worst_iaclgain_s)}: " + ("passed" if lat.verdict.passed else "FAILED")
     )
-    out.print(f"  done in {summary['elapsed_s']:.1f} s")
+    out.print(f"  done in {summary.elapsed_s:.1f} s")
+
+
+def _ms_or_not_reached(x: float | None) -> str:
+    return "not reached" if x is None else f"{x * 1e3:.0f} ms"
 
 
 # --------------------------------------------------------------------------------------------
@@ -152,10 +149,10 @@ def simulate(
     frame["a_ref_y_mps2"] = result.demand_y_mps2.astype("float32")
     with atomic_path(out_dir / "platform.parquet") as tmp:
         frame.to_parquet(tmp, index=False)
-    summary = {**result.summary, "scenario": scenario_src, "record_rate_hz": 1.0 / (every * motion.dt_s)}
+    summary = {**result.summary.to_dict(), "scenario": scenario_src, "record_rate_hz": 1.0 / (every * motion.dt_s)}
     atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, default=json_default) + "\n")
     if as_json:
-        _print_json(summary)
+        print_json(summary)
         return
     out.print(
         f"simulated {summary['duration_s'] / 60:.1f} min of {scenario_src} at s = {scale:g} with {d.name} "
@@ -181,7 +178,7 @@ def design_list(as_json: JsonOpt = False) -> None:
 
     names = preset_names()
     if as_json:
-        _print_json({"presets": names})
+        print_json({"presets": names})
         return
     for name in names:
         out.print(f"{name:18s} {load_design(name).description}")
@@ -210,7 +207,7 @@ def design_check(
 
     d = load_design(file)
     if as_json:
-        _print_json({"valid": True, "name": d.name, "mass_kg": d.platform.mass_kg,
+        print_json({"valid": True, "name": d.name, "mass_kg": d.platform.mass_kg,
                      "tipping_acceleration_mps2": d.platform.tipping_acceleration_mps2()})
     else:
         out.print(f"[green]ok[/] {file}: design '{d.name}' is valid "
@@ -292,7 +289,7 @@ def surface_generate(
     result = {"out": str(out_file), "roughness_coefficient_m3": phi0, "waviness": waviness,
               "iso8608_class": surface.iso8608_class(phi0, waviness), "rms_m": rms, **info}
     if as_json:
-        _print_json(result)
+        print_json(result)
     else:
         out.print(f"wrote {out_file} ({info['kind']}, class {result['iso8608_class']}, r.m.s. {rms * 1e3:.3g} mm)")
 
@@ -325,7 +322,7 @@ def surface_analyze(
     x, z = _read_surface_rows(file)
     result = surface.analyze_profile(x, z).to_dict()
     if as_json:
-        _print_json(result)
+        print_json(result)
     else:
         out.print(
             f"{file}: roughness {result['roughness_coefficient_m3'] * 1e6:.4g} cm^3, waviness "
@@ -349,7 +346,7 @@ def surface_depth_gauge(
     dx = float(x[1] - x[0])
     result = surface.depth_gauge(z, dx, length_m=length, method=method).to_dict()
     if as_json:
-        _print_json(result)
+        print_json(result)
     else:
         out.print(
             f"{file}: depth gauge over {length:g} m ({method}): mean {result['depth_gauge_mean_m'] * 1e3:.3g} mm, "
@@ -368,7 +365,7 @@ def surface_relation(
     rel = surface.depth_gauge_relation(length_m=length)
     result = rel.to_dict()
     if as_json:
-        _print_json(result)
+        print_json(result)
     else:
         lo, hi = result["coefficient_ci95"]
         out.print(
@@ -400,7 +397,7 @@ def _write_motion(motion, out_file: Path) -> None:
 
 def _print_stats(stats: dict, as_json: bool, header: str) -> None:
     if as_json:
-        _print_json(stats)
+        print_json(stats)
         return
     out.print(header)
     out.print(
@@ -499,7 +496,7 @@ def vibration_evaluate(
     t, channels = perception.load_vibration_file(file)
     result = perception.evaluate_vibration(t, channels, thresholds=thresholds).to_dict()
     if as_json:
-        _print_json(result)
+        print_json(result)
         return
     for key, value in result["weighted_rms_mps2"].items():
         unit = "m/s^2" if key in ("x", "y", "z") else "rad/s^2"
@@ -535,7 +532,7 @@ def vertical_modes(
                   for m in modes(p)],
     }
     if as_json:
-        _print_json(result)
+        print_json(result)
         return
     out.print(f"{d.name}: rolling stiffness {p.rolling_stiffness_npm / 1e3:.0f} N/mm per wheel unit, "
               f"static deflection {p.static_deflection_m * 1e3:.2f} mm")
@@ -561,7 +558,8 @@ def _parse_floats(text: str, option: str) -> list[float]:
 @app.command("acceptable-surface")
 def acceptable_surface_cmd(
     design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus-vd2019",
-    tire: Annotated[str, typer.Option(help="'solid' (nonlinear solid tyre) or 'linear' (exact in one run).")] = "solid",
+    tyre: Annotated[str, typer.Option("--tyre", "--tire", help="'solid' (nonlinear solid tyre) or 'linear' (exact in "
+                                                              "one run); --tire is the same.")] = "solid",
     scale: Annotated[float, typer.Option(help="Motion scaling factor s (--grid: use --scales).")] = 0.7,
     exceed: Annotated[str, typer.Option(help="Allowed share(s) of time with a_v above 0.015 m/s^2, e.g. 0 or 0,0.1,0.5 "
                                              "(--grid: always 0, 0.1, 0.5).")] = "0",
@@ -582,7 +580,7 @@ def acceptable_surface_cmd(
     from wmds.studies import AcceptableSurfaceParams, acceptable_surface, acceptable_surface_grid
 
     d = load_design(design)
-    params = AcceptableSurfaceParams(tire=tire)
+    params = AcceptableSurfaceParams(tyre=tyre)
     exceedances = _parse_floats(exceed, "--exceed") if not grid else [0.0, 0.1, 0.5]
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
                   disable=as_json, transient=True) as bar:
@@ -598,64 +596,62 @@ def acceptable_surface_cmd(
         else:
             result = acceptable_surface(d, scale=scale, exceedance=exceedances, minutes=minutes, seeds=seeds,
                                         scenario_seed=scenario_seed, params=params, progress=progress)
+    data = result.to_dict()
     if out_dir is not None and not grid:
         with atomic_path(out_dir / "acceptable_surface.json") as tmp:
-            tmp.write_text(json.dumps(result, indent=2, default=json_default))
+            tmp.write_text(json.dumps(data, indent=2, default=json_default))
     if grid and out_dir is not None:
         import pandas as pd
 
-        from wmds.report import _figures as figures
+        from wmds.report import acceptable_roughness_vs_scale
 
         table = pd.DataFrame([{**{k: v for k, v in r.items() if not isinstance(v, list)},
                                "roughness_coefficient_m3_min": r["roughness_coefficient_m3_range"][0],
                                "roughness_coefficient_m3_max": r["roughness_coefficient_m3_range"][1]}
-                              for r in result["rows"]])
+                              for r in data["rows"]])
         with atomic_path(out_dir / "acceptable_surface.csv") as tmp:
             table.to_csv(tmp, index=False)
-        fig = figures.acceptable_roughness_vs_scale(result)
+        fig = acceptable_roughness_vs_scale(result)
         with atomic_path(out_dir / "acceptable_surface.png") as tmp:
             fig.savefig(tmp, format="png", dpi=120)
         with atomic_path(out_dir / "acceptable_surface.json") as tmp:
-            tmp.write_text(json.dumps(result, indent=2, default=json_default))
+            tmp.write_text(json.dumps(data, indent=2, default=json_default))
     if as_json:
-        _print_json(result)
+        print_json(data)
         return
     if grid:
         from rich.table import Table
 
-        tab = Table(title=f"acceptable floor of {d.name} ({tire} tyre, {minutes:g} min, {seeds} seeds)")
+        tab = Table(title=f"acceptable floor of {d.name} ({tyre} tyre, {minutes:g} min, {seeds} seeds)")
         for col in ("scale", "exceedance", "roughness cm^3 (median)", "range cm^3", "depth gauge 4 m mm", "class"):
             tab.add_column(col)
-        for r in result["rows"]:
-            lo, hi = r["roughness_coefficient_m3_range"]
-            tab.add_row(f"{r['scale']:g}", f"{r['exceedance']:.0%}", f"{r['roughness_coefficient_m3'] * 1e6:.3g}",
-                        f"{lo * 1e6:.3g} ... {hi * 1e6:.3g}", f"{r['depth_gauge_4m_m'] * 1e3:.3g}", r["iso8608_class"])
+        for r in result.rows:
+            lo, hi = r.roughness_coefficient_m3_range
+            tab.add_row(f"{r.scale:g}", f"{r.exceedance:.0%}", f"{r.roughness_coefficient_m3 * 1e6:.3g}",
+                        f"{lo * 1e6:.3g} ... {hi * 1e6:.3g}", f"{r.depth_gauge_4m_m * 1e3:.3g}", r.iso8608_class)
         out.print(tab)
-        out.print(f"asphalt (2 mm depth gauge) is {result['asphalt_roughness_coefficient_m3'] * 1e6:.3g} cm^3; "
-                  f"{result['points_reused']} finished point(s) reused")
+        out.print(f"asphalt (2 mm depth gauge) is {result.asphalt_roughness_coefficient_m3 * 1e6:.3g} cm^3; "
+                  f"{result.points_reused} finished point(s) reused")
         return
-    for r in result["by_exceedance"]:
-        lo, hi = r["roughness_coefficient_m3_range"]
-        out.print(f"exceedance {r['exceedance']:.0%}: roughness {r['roughness_coefficient_m3'] * 1e6:.3g} cm^3 "
-                  f"({lo * 1e6:.3g} ... {hi * 1e6:.3g}), depth gauge 4 m {r['depth_gauge_4m_m'] * 1e3:.3g} mm, "
-                  f"class {r['iso8608_class']}, time above threshold {r['exceedance_share']:.1%}")
-    a = result["asphalt"]
-    out.print(f"asphalt (2 mm, {a['roughness_coefficient_m3'] * 1e6:.3g} cm^3) is "
-              + ("acceptable" if a["acceptable"] else "too rough"))
-    out.print(f"on that floor: Weber ratio max {result['weber_ratio_max']:.3g}, tilt max {result['tilt_deg_max']:.3g} deg, "
-              f"direction deviation max {result['direction_deviation_deg_max']:.3g} deg ({result['elapsed_s']:.0f} s)")
+    for r in result.by_exceedance:
+        lo, hi = r.roughness_coefficient_m3_range
+        out.print(f"exceedance {r.exceedance:.0%}: roughness {r.roughness_coefficient_m3 * 1e6:.3g} cm^3 "
+                  f"({lo * 1e6:.3g} ... {hi * 1e6:.3g}), depth gauge 4 m {r.depth_gauge_4m_m * 1e3:.3g} mm, "
+                  f"class {r.iso8608_class}, time above threshold {r.exceedance_share:.1%}")
+    a = result.asphalt
+    out.print(f"asphalt (2 mm, {a.roughness_coefficient_m3 * 1e6:.3g} cm^3) is "
+              + ("acceptable" if a.acceptable else "too rough"))
+    out.print(f"on that floor: Weber ratio max {result.weber_ratio_max:.3g}, tilt max {result.tilt_deg_max:.3g} deg, "
+              f"direction deviation max {result.direction_deviation_deg_max:.3g} deg ({result.elapsed_s:.0f} s)")
 
 
 # --------------------------------------------------------------------------------------------
-
-from wmds import _cli_scaling  # noqa: E402
+# command groups in their own modules
 
 _cli_scaling.register(app)
-from wmds import _cli_power; _cli_power.register(app)  # noqa: E402, E702
-from wmds import _cli_vertical_tools  # noqa: E402
-
+_cli_power.register(app)
 _cli_vertical_tools.register(vertical_app)
-from wmds import _cli_latency; _cli_latency.register(app)  # noqa: E402, E702
+_cli_latency.register(app)
 
 
 def main(argv: list[str] | None = None) -> int:

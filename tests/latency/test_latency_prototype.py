@@ -88,7 +88,7 @@ def test_reorientation_is_bounded_below_by_the_time_optimal_steering_step():
 def test_time_optimal_90deg_step_is_the_design_time():
     # bang-bang without the (non-binding) rate limit: 2 sqrt(theta / a_max) = 1.05 T_90
     s = latency_summary_for_report(MORPHEUS)
-    assert s["steer_90deg_step_s"] == pytest.approx(1.05 * MORPHEUS.wheel_unit.steering.step_90deg_time_s, rel=1e-9)
+    assert s.steer_90deg_step_s == pytest.approx(1.05 * MORPHEUS.wheel_unit.steering.step_90deg_time_s, rel=1e-9)
 
 
 def test_steering_limited_delay_scales_with_the_steering_time():
@@ -132,37 +132,37 @@ def test_relaxed_car_has_no_force_jump_and_the_single_track_steady_state():
 
 def test_quick_study_keys_verdict_and_worst_case():
     s = latency_study(MORPHEUS, quick=True)
-    json.dumps(s, allow_nan=False)
-    assert set(s["per_case"]) == set(CASES)
-    assert s["worst_case"] == "2.1.2"  # the spec's worst case: standstill, wheels 90 deg off
-    v = s["verdict"]
-    assert v["not_reached"] == [] and v["pass"] == (v["iacl50_margin_s"] >= 0 and v["iaclgain_margin_s"] >= 0)
-    assert set(v["lower_limit"]) >= {"visual_latency_s", "fastest_iaclgain_s", "margin_s", "pass"}
-    assert [r["condition"] for r in s["comparison"]["rows"]][0] == "standstill"
-    assert s["hexapod_dead_time_included"] is False
+    json.dumps(s.to_dict(), allow_nan=False)
+    assert set(s.per_case) == set(CASES)
+    assert s.worst_case == "2.1.2"  # the spec's worst case: standstill, wheels 90 deg off
+    v = s.verdict
+    assert v.not_reached == () and v.passed == (v.iacl50_margin_s >= 0 and v.iaclgain_margin_s >= 0)
+    assert set(v.to_dict()["lower_limit"]) >= {"visual_latency_s", "fastest_iaclgain_s", "margin_s", "pass"}
+    assert [r.condition for r in s.comparison.rows][0] == "standstill"
+    assert s.hexapod_dead_time_included is False
     # the parameters come along, so the figure can redraw the worst condition as it ran
     assert LatencyParams(**{k: tuple(x) if isinstance(x, list) else x
-                            for k, x in json.loads(json.dumps(s["params"])).items()}) == LatencyParams.quick()
+                            for k, x in json.loads(json.dumps(s.to_dict()["params"])).items()}) == LatencyParams.quick()
     # the simulator's worst IACL_50% is at least the unavoidable part: the filter's delay of an
     # ideal step (no platform beats an ideal step read through the same filter)
-    assert s["worst_iacl50_s"] >= max(e["ideal_iacl50_s"] for e in s["cases"] if e["kind"] == "step")
-    for e in s["cases"]:
-        if e["reached"]:
-            assert e["iacl50_max_s"] >= e["iacl50_s"] and e["iaclgain_max_s"] >= e["iaclgain_s"] >= e["iaclgain_min_s"]
+    assert s.worst_iacl50_s >= max(e.ideal_iacl50_s for e in s.cases if e.kind == "step")
+    for e in s.cases:
+        if e.reached:
+            assert e.iacl50_max_s >= e.iacl50_s and e.iaclgain_max_s >= e.iaclgain_s >= e.iaclgain_min_s
 
 
 def test_a_step_the_platform_cannot_reach_fails_the_verdict():
     # 25 m/s^2 lies far beyond the tyres' friction (mu = 0.8: at most about 7.8 m/s^2), so its
     # 50 % level (12.5 m/s^2) is never reached: infinite latency, whatever the other conditions
     s = latency_study(MORPHEUS, params=LatencyParams.quick(amplitudes_mps2=(2.0, 25.0), repetitions=2))
-    json.dumps(s, allow_nan=False)
-    v = s["verdict"]
-    assert v["pass"] is False
-    assert v["iacl50_worst_s"] is None and v["iacl50_margin_s"] is None and s["worst_iacl50_s"] is None
-    missed = [nr for nr in v["not_reached"] if nr["amplitude_mps2"] == 25.0]
-    assert missed and all(nr["peak_mps2"] < 0.8 * 9.81 < 12.5 for nr in missed)
-    assert all(nr["repetitions_reached"] == 0 for nr in missed)
-    assert any(d["not_reached"] > 0 and d["wmds_iacl50_max_s"] is None for d in s["per_case"].values())
+    json.dumps(s.to_dict(), allow_nan=False)
+    v = s.verdict
+    assert v.passed is False
+    assert v.iacl50_worst_s is None and v.iacl50_margin_s is None and s.worst_iacl50_s is None
+    missed = [nr for nr in v.not_reached if nr.amplitude_mps2 == 25.0]
+    assert missed and all(nr.peak_mps2 < 0.8 * 9.81 < 12.5 for nr in missed)
+    assert all(nr.repetitions_reached == 0 for nr in missed)
+    assert any(d.not_reached > 0 and d.wmds_iacl50_max_s is None for d in s.per_case.values())
 
 
 def test_one_repetition_missing_a_crossing_makes_the_condition_not_reached(monkeypatch):
@@ -234,3 +234,40 @@ def test_parameter_errors_say_what_is_wrong():
         LatencyCondition("1", "ramp", "lateral", 1.0, 0.0)
     with pytest.raises(ParameterError, match="positive speed"):
         LatencyCondition("2b", "steering", "lateral", 0.0, 0.0)
+
+
+# the keys of `wmds latency --json` before the result became a dataclass
+STUDY_KEYS = {"design", "quick", "params", "signal", "cases", "per_case", "worst_case", "worst_iacl50_s",
+              "worst_condition", "worst_gain_case", "worst_iaclgain_s", "steer_90deg_step_s", "steer_90deg_measured_s",
+              "steer_90deg_requirement_s", "verdict", "comparison", "filter", "noise_rms_mps2", "repetitions",
+              "gain_threshold_mps2", "hexapod_dead_time_s", "hexapod_dead_time_included", "elapsed_s"}
+CASE_KEYS = {"case", "campaign", "kind", "direction", "amplitude_mps2", "speed_mps", "misalignment_deg",
+             "heading_offset_deg", "measurable", "reached", "repetitions_reached", "iacl50_s", "iacl50_max_s",
+             "iaclgain_s", "iaclgain_min_s", "iaclgain_max_s", "vehicle_iacl50_s", "vehicle_iaclgain_s", "ideal_iacl50_s",
+             "ideal_iaclgain_s", "raw_iacl50_s", "raw_iaclgain_s", "onset_iaclgain_s", "peak_mps2",
+             "cross_axis_peak_mps2", "beyond_friction", "steer_settle_s", "condition"}
+VERDICT_KEYS = {"pass", "iacl50_limit_s", "iacl50_worst_s", "iacl50_margin_s", "iaclgain_limit_s", "iaclgain_worst_s",
+                "iaclgain_margin_s", "not_reached", "not_measurable", "lower_limit", "basis"}
+
+
+def test_study_and_summary_have_the_json_keys():
+    params = LatencyParams.quick(amplitudes_mps2=(2.0,), speeds_mps=(0.0, 2.0), misalignments_rad=(0.0,),
+                                 heading_offsets_rad=(), repetitions=1, window_s=0.6)
+    out = latency_study(MORPHEUS, params=params).to_dict()
+    assert set(out) == STUDY_KEYS
+    assert set(out["cases"][0]) == CASE_KEYS
+    assert set(out["verdict"]) == VERDICT_KEYS
+    assert set(out["verdict"]["lower_limit"]) == {"visual_latency_s", "fastest_iaclgain_s", "fastest_case",
+                                                  "margin_s", "pass"}
+    assert set(out["comparison"]) == {"rows", "car_lateral_response_s", "wmds_worst_lateral_iacl50_s"}
+    assert set(out["filter"]) == {"kind", "order", "cutoff_hz", "group_delay_s", "compensated"}
+    assert set(out["worst_condition"]) == set(out["cases"][0]["condition"]) == {
+        "campaign", "kind", "direction", "amplitude_mps2", "speed_mps", "course_rad", "wheel_angle_rad",
+        "heading_offset_rad"}
+    json.dumps(out, allow_nan=False)
+    # the report's summary: these keys of the study (the quick campaign)
+    summary = latency_summary_for_report(MORPHEUS).to_dict()
+    assert set(summary) == {"design", "quick", "worst_case", "worst_iacl50_s", "worst_gain_case", "worst_iaclgain_s",
+                            "steer_90deg_step_s", "steer_90deg_measured_s", "steer_90deg_requirement_s", "verdict",
+                            "comparison", "per_case", "worst_condition", "filter", "gain_threshold_mps2", "params",
+                            "elapsed_s"}

@@ -11,11 +11,8 @@ import pytest
 
 from wmds._errors import DesignError
 from wmds.design import G, load_design
-from wmds.platform import PlatformParams, simulate_platform
-from wmds.platform._dynamics import accumulator_wheel_power_limit_w, pack_parameters
-from wmds.platform import _kernels as PK
+from wmds.platform import PlatformModel, PlatformParams, WheelDrive, accumulator_wheel_power_limit_w, simulate_platform
 from wmds.powertrain import Accumulator, EfficiencyMap, PowertrainParams, evaluate_energy, hexapod_power_w
-from wmds.tyre import MagicFormula
 from wmds.scenario import straight_acceleration
 
 D = load_design("morpheus")
@@ -177,8 +174,7 @@ def test_cap_only_with_a_limited_accumulator_and_bad_auxiliaries_raise():
     auxiliaries that take the whole accumulator power leave nothing to drive: DesignError."""
     ideal = D.model_copy(update={"powertrain": PT.model_copy(update={"accumulator_model": "ideal"})})
     assert accumulator_wheel_power_limit_w(ideal) == math.inf
-    par = pack_parameters(ideal, MagicFormula.for_tyre(D.wheel_unit.tyre), PlatformParams(), 1e-3)
-    assert par[PK.PAR["power_max"]] == D.wheel_unit.drive.motor_peak_power_w
+    assert WheelDrive.from_design(ideal).power_max_w == D.wheel_unit.drive.motor_peak_power_w
     greedy = D.model_copy(update={"powertrain": PT.model_copy(update={"auxiliary_power_w": 2e5})})
     with pytest.raises(DesignError, match="auxiliary_power_w"):
         accumulator_wheel_power_limit_w(greedy)
@@ -203,8 +199,7 @@ def test_steering_split_on_a_rest_to_rest_steering_step():
     inertia = e["p_steering_inertia_w"]
     assert abs(inertia.sum() * dt) < 0.01 * np.abs(inertia).sum() * dt
     bore = e.summary["mechanical_kwh"]["steering_bore_remainder"] * 3.6e6
-    par = pack_parameters(D, MagicFormula.for_tyre(D.wheel_unit.tyre), PlatformParams(), 1e-3)
-    rb = par[PK.PAR["bore_radius"]]
+    rb = PlatformModel.from_design(D).bore_radius_m
     hand = sum(2 / 3 * D.wheel_unit.tyre.peak_friction * res[f"fz{i}_n"].mean() * rb
                * np.abs(res[f"delta_rate{i}_radps"]).sum() * dt for i in (1, 2, 3))
     assert bore == pytest.approx(hand, rel=0.1)

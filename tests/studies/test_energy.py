@@ -25,20 +25,30 @@ def test_summary_by_hand(study):
     """Default s = 1 (the criterion's); the constant consumers by hand: auxiliaries 500 W and
     at least the hexapod standby 300 W and the three steering drives' p0 = 50 W over the run;
     the verdict is run time >= session."""
-    s = study.summary
+    s = study.summary.energy  # the powertrain's summary (keys with units)
     for key in ("energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "min_soc", "run_time_h",
                 "energy_by_consumer_kwh", "recuperated_kwh", "losses_kwh", "energy_criterion"):
-        assert key in s
-    assert s["scale"] == 1.0
+        assert key in study.summary.to_dict()
+    assert study.summary.scale == 1.0
     hours = s["duration_s"] / 3600
     by = s["energy_by_consumer_kwh"]
     assert by["auxiliaries"] == pytest.approx(0.5 * hours, rel=1e-9)
     assert by["hexapod"] >= 0.3 * hours * (1 - 1e-9)
     assert by["steering"] >= 3 * 0.05 * hours * (1 - 1e-9)
     assert s["energy_per_hour_kwh"] == pytest.approx(s["mean_power_w"] / 1e3)  # kWh per hour = mean kW
-    c = s["energy_criterion"]
-    assert c["passed"] == (c["run_time_h"] >= 4.0)
+    c = study.summary.energy_criterion
+    assert c.passed == (c.run_time_h >= 4.0)
     assert np.all(np.isfinite(study.energy["p_total_w"]))
+
+
+def test_summary_has_the_json_keys(study):
+    # `wmds energy --json` before the typed results: the powertrain's summary, then the study's keys
+    out = study.summary.to_dict()
+    assert set(out) == set(study.energy.summary) | {"scale", "session_h", "energy_criterion", "tracking_rms_mps2",
+                                                     "max_speed_mps", "beyond_friction_s"}
+    assert list(out)[:len(study.energy.summary)] == list(study.energy.summary)
+    assert set(out["energy_criterion"]) == {"passed", "run_time_h", "session_h", "margin_h", "margin_ratio"}
+    json.dumps(out, allow_nan=False)
 
 
 def test_figure_draws(study):

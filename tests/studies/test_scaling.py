@@ -40,10 +40,10 @@ def test_power_law_fit_recovers_a_known_exponent_exactly():
     rows = [(si, q * si ** p, d) for d, q in q1.items() for si in s]
     fit = power_law_fit(*zip(*rows))
     # exact data: only rounding error remains
-    assert fit["slope"] == pytest.approx(p, abs=1e-12)
-    assert fit["ci95_high"] - fit["ci95_low"] < 1e-9
-    assert fit["at_s1"] == pytest.approx((0.5 * 2.0 * 8.0) ** (1 / 3), rel=1e-12)  # geometric mean
-    assert (fit["points"], fit["drives"]) == (18, 3)
+    assert fit.slope == pytest.approx(p, abs=1e-12)
+    assert fit.ci95_high - fit.ci95_low < 1e-9
+    assert fit.at_s1 == pytest.approx((0.5 * 2.0 * 8.0) ** (1 / 3), rel=1e-12)  # geometric mean
+    assert (fit.points, fit.drives) == (18, 3)
 
 
 def test_power_law_fit_single_drive_matches_scipy_linregress():
@@ -53,20 +53,20 @@ def test_power_law_fit_single_drive_matches_scipy_linregress():
     fit = power_law_fit(s, q)
     ref = stats.linregress(np.log(s), np.log(q))
     half = stats.t.ppf(0.975, s.size - 2) * ref.stderr
-    assert fit["slope"] == pytest.approx(ref.slope, rel=1e-12)
-    assert fit["ci95_low"] == pytest.approx(ref.slope - half, rel=1e-12)
-    assert fit["ci95_high"] == pytest.approx(ref.slope + half, rel=1e-12)
-    assert fit["at_s1"] == pytest.approx(math.exp(ref.intercept), rel=1e-12)
-    assert fit["ci95_low"] < 0.8 < fit["ci95_high"]
+    assert fit.slope == pytest.approx(ref.slope, rel=1e-12)
+    assert fit.ci95_low == pytest.approx(ref.slope - half, rel=1e-12)
+    assert fit.ci95_high == pytest.approx(ref.slope + half, rel=1e-12)
+    assert fit.at_s1 == pytest.approx(math.exp(ref.intercept), rel=1e-12)
+    assert fit.ci95_low < 0.8 < fit.ci95_high
 
 
 def test_power_law_fit_degenerate_inputs():
     one_scale = power_law_fit([0.7, 0.7], [1.0, 2.0], ["a", "b"])
-    assert one_scale["slope"] is None and one_scale["ci95_low"] is None
+    assert one_scale.slope is None and one_scale.ci95_low is None
     two_points = power_law_fit([0.5, 1.0], [1.0, 2.0])  # exact line, no degree of freedom left
-    assert two_points["slope"] == pytest.approx(1.0) and two_points["ci95_low"] is None
+    assert two_points.slope == pytest.approx(1.0) and two_points.ci95_low is None
     with_zero = power_law_fit([0.5, 0.8, 1.0], [0.0, 0.8 ** 2, 1.0])  # ln 0 left out
-    assert with_zero["points"] == 2 and with_zero["slope"] == pytest.approx(2.0)
+    assert with_zero.points == 2 and with_zero.slope == pytest.approx(2.0)
 
 
 # ---- physics: the ideal MCA scales the acceleration by s -----------------------------------
@@ -95,20 +95,21 @@ def test_acceleration_maximum_scales_with_s_for_a_short_pulse():
     e_low = np.log(1 - c / (scales * amplitude))
     lo, hi = 1 + np.sum(np.where(w > 0, w * e_low, 0)), 1 + np.sum(np.where(w < 0, w * e_low, 0))
     assert 0.95 < lo < 1 < hi < 1.07  # the bound itself is tight enough to mean "slope ~ 1"
-    cmd = res["command_slopes"]["accel_max"]["slope"]
+    cmd = res.command_slopes["accel_max"].slope
     assert lo <= cmd <= hi
     for j, s in enumerate(scales):
-        assert s * amplitude - c <= res["cmd_accel_max_mps2"]["median"][j] <= s * amplitude + 1e-9
+        assert s * amplitude - c <= res.cmd_accel_max_mps2.median[j] <= s * amplitude + 1e-9
     # The platform is a closed loop following the command; its linear part scales with s and cancels
     # in the slope. 0.02 covers what is not proportional (tyre and steering non-linearity at a friction
     # use up to about 0.5), a few per cent of the peak in each direction.
-    plat = res["slopes"]["accel_max"]["slope"]
+    plat = res.slopes["accel_max"].slope
     assert lo - 0.02 <= plat <= hi + 0.02
 
 
 # ---- resuming ------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_resume_from_out_dir_reuses_finished_points(tmp_path, monkeypatch):
     calls = []
     real = _scaling._run_point
@@ -121,16 +122,18 @@ def test_resume_from_out_dir_reuses_finished_points(tmp_path, monkeypatch):
     design = load_design("morpheus")
     motions = {"step": lateral_step(1.0, 0.5, duration_s=2.0)}
     first = scaling_study(design, scales=(0.5, 1.0), motions=motions, out_dir=tmp_path)
-    assert calls == [0.5, 1.0] and (first["points_computed"], first["points_reused"]) == (2, 0)
+    assert calls == [0.5, 1.0] and (first.points_computed, first.points_reused) == (2, 0)
     assert {p.name for p in (tmp_path / "points").iterdir()} == {"step__s0.5000.json", "step__s1.0000.json"}
-    assert (tmp_path / "scaling.png").stat().st_size > 0 and (tmp_path / "scaling.csv").is_file()
+    # the study writes its numbers; the figure (scaling.png) is drawn by the caller, e.g. the CLI
+    assert (tmp_path / "scaling.json").is_file() and (tmp_path / "scaling.csv").is_file()
+    assert not (tmp_path / "scaling.png").exists()
 
     again = scaling_study(design, scales=(0.5, 1.0), motions=motions, out_dir=tmp_path)
-    assert calls == [0.5, 1.0] and (again["points_computed"], again["points_reused"]) == (0, 2)
-    assert again["accel_max_mps2"] == first["accel_max_mps2"]
+    assert calls == [0.5, 1.0] and (again.points_computed, again.points_reused) == (0, 2)
+    assert again.accel_max_mps2 == first.accel_max_mps2
 
     more = scaling_study(design, scales=(0.5, 0.7, 1.0), motions=motions, out_dir=tmp_path)
-    assert calls[2:] == [0.7] and more["points_reused"] == 2
+    assert calls[2:] == [0.7] and more.points_reused == 2
 
     # a changed drive under the same name is simulated again, not mixed with the old result
     changed = {"step": lateral_step(2.0, 0.5, duration_s=2.0)}
@@ -150,7 +153,7 @@ def test_interrupted_study_keeps_finished_points(tmp_path, monkeypatch):
         scaling_study(design, scales=(0.5, 1.0), motions=motions, out_dir=tmp_path, progress=stop_after_first)
     assert [p.name for p in (tmp_path / "points").iterdir()] == ["step__s0.5000.json"]
     res = scaling_study(design, scales=(0.5, 1.0), motions=motions, out_dir=tmp_path)
-    assert (res["points_computed"], res["points_reused"]) == (1, 1)
+    assert (res.points_computed, res.points_reused) == (1, 1)
 
 
 # ---- arguments -----------------------------------------------------------------------------
@@ -235,5 +238,31 @@ def test_cli_bad_arguments(capsys, args, words):
 def test_without_powertrain_the_power_part_is_left_out(monkeypatch):
     monkeypatch.setattr(_scaling, "_evaluate_energy", lambda: None)
     res = scaling_study("morpheus", scales=(0.5, 1.0), motions=[lateral_step(1.0, 0.5, duration_s=2.0)])
-    assert res["power"] is None and "not available" in res["power_note"]
-    assert res["drives"] == ["drive0"] and res["slopes"]["accel_q90"]["slope"] is not None
+    assert res.power is None and "not available" in res.power_note
+    assert res.drives == ("drive0",) and res.slopes["accel_q90"].slope is not None
+
+
+# ---- typed result --------------------------------------------------------------------------
+
+# the top-level keys of `wmds scaling --json` before the result became a dataclass
+SCALING_KEYS = {"design", "scales", "drives", "accel_max_mps2", "accel_q90_mps2", "accel_mean_mps2", "speed_max_mps",
+                "speed_q90_mps", "speed_mean_mps", "cmd_accel_max_mps2", "cmd_accel_q90_mps2", "cmd_accel_mean_mps2",
+                "tracking_rms_mps2", "max_distance_from_origin_m", "max_friction_utilisation", "slopes",
+                "command_slopes", "power", "points_computed", "points_reused", "record_rate_hz", "elapsed_s"}
+
+
+def test_result_has_the_json_keys(monkeypatch):
+    assert set(power_law_fit([0.5, 0.7, 1.0], [1.0, 1.4, 2.0]).to_dict()) == {
+        "slope", "ci95_low", "ci95_high", "at_s1", "points", "drives"}
+    motions = [lateral_step(1.0, 0.5, duration_s=2.0)]
+    out = scaling_study("morpheus", scales=(0.5, 1.0), motions=motions).to_dict()
+    assert set(out) == SCALING_KEYS
+    assert set(out["accel_max_mps2"]) == {"median", "mean", "per_drive"}
+    assert set(out["slopes"]["accel_max"]) == {"slope", "ci95_low", "ci95_high", "points", "drives", "at_s1_mps2"}
+    assert set(out["slopes"]["speed_max"]) == {"slope", "ci95_low", "ci95_high", "points", "drives", "at_s1_mps"}
+    assert set(out["power"]) == {"peak_power_w", "energy_per_hour_kwh", "slopes"}
+    assert "at_s1_w" in out["power"]["slopes"]["peak_power"]
+    json.dumps(out, allow_nan=False)
+    monkeypatch.setattr(_scaling, "_evaluate_energy", lambda: None)
+    bare = scaling_study("morpheus", scales=(0.5, 1.0), motions=motions).to_dict()
+    assert set(bare) == SCALING_KEYS | {"power_note"} and bare["power"] is None

@@ -26,15 +26,18 @@ workspace lets the platform produce sustained accelerations as real acceleration
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from wmds._errors import ParameterError
+from wmds._model import ModelState, one_sample, run_times, step_time
 from wmds._signals import Signals
-from wmds.cueing._kernels import ideal_mca_kernel
-from wmds.design import G, DrivingArea, PerceptionThresholds
+from wmds._validate import signal, time_vector
+from wmds.cueing._kernels import OUT, PAR, STATE, ideal_mca_kernel
+from wmds.design import G, Design, DrivingArea, PerceptionThresholds
 
 #: Tilt low-pass time constants tuned in the theses for four urban drives (axis 1 = x,
 #: axis 2 = y; ranges over the drives, s), by scaling factor. The defaults use the mid-range
@@ -45,11 +48,11 @@ TILT_TIME_CONSTANTS_S: dict[float, tuple[tuple[float, float], tuple[float, float
     1.0: ((1.34, 1.49), (1.44, 1.60)),
 }
 
-COLUMNS = (
-    "a_ref_x_mps2", "a_ref_y_mps2", "tilt_x_rad", "tilt_y_rad", "tilt_rate_x_radps",
-    "tilt_rate_y_radps", "tilt_acc_x_radps2", "tilt_acc_y_radps2", "a_cmd_x_mps2", "a_cmd_y_mps2",
-    "a_washout_x_mps2", "a_washout_y_mps2", "v_x_mps", "v_y_mps", "x_m", "y_m", "psi_rad",
-)
+COLUMNS = OUT.names
+"""Kernel channels of the ideal MCA (then ``f_head_*`` and ``f_error_*``)."""
+
+INPUTS = ("a_x_mps2", "a_y_mps2", "yaw_rate_radps")
+"""Input channels of the MCA: the virtual vehicle's body-frame accelerations and yaw rate."""
 
 
 def tilt_time_constants(scale: float) -> tuple[float, float]:
@@ -134,9 +137,103 @@ class McaResult(Signals):
         ``f_error_y_mps2`` (head specific force minus scaled demand).
     summary : dict
         JSON-ready bookkeeping, keys with units.
+    state : IdealMcaState or None
+        The ideal MCA's state after the last sample (None for the classical MCA).
     """
 
     summary: dict
+    state: IdealMcaState | None = field(default=None, repr=False)
+
+
+@dataclass(frozen=True, eq=False)
+class IdealMcaState(ModelState):
+    """State of :class:`IdealMca`: tilt low-pass outputs ``lp_x_mps2, lp_y_mps2``, cockpit tilt and
+    tilt rate per axis, the platform's yaw ``psi_rad``, position ``x_m, y_m`` and velocity
+    ``v_x_mps, v_y_mps`` (E) and the washout acceleration (E)."""
+
+    LAYOUT = STATE
+
+
+@dataclass(frozen=True)
+class IdealMca:
+    """The WMDS ideal MCA as a stepped model (contract of ``wmds._model``).
+
+    Attributes
+    ----------
+    params : IdealMcaParams
+    thresholds : PerceptionThresholds
+        Tilt limits and the translational threshold the washout stays below.
+    driving_area : DrivingArea
+        Area whose leaving the summary reports.
+    """
+
+    params: IdealMcaParams = field(default_factory=IdealMcaParams)
+    thresholds: PerceptionThresholds = field(default_factory=PerceptionThresholds)
+    driving_area: DrivingArea = field(default_factory=lambda: DrivingArea(shape="circle", radius_m=150.0))
+
+    @classmethod
+    def from_design(cls, design: Design, params: IdealMcaParams | None = None, *, scale: float | None = None) -> IdealMca:
+        """The MCA with the design's perception thresholds and driving area (``scale`` sets the
+        scaling factor of default parameters)."""
+        if params is None:
+            params = IdealMcaParams() if scale is None else IdealMcaParams(scale=scale)
+        return cls(params, design.perception, design.driving_area)
+
+    def parameter_array(self, dt_s: float) -> NDArray[np.float64]:
+        """The kernel's parameters at the time step ``dt_s`` (layout ``_kernels.PAR``)."""
+        p, th = self.params, self.thresholds
+        tx, ty = p.time_constants()
+        w = p.washout_natural_frequency_radps
+        return PAR.pack(
+            scale=p.scale, yaw_scale=p.yaw_scale, alpha_x=-math.expm1(-dt_s / tx), alpha_y=-math.expm1(-dt_s / ty),
+            g_mps2=G, tilt_max_rad=th.tilt_max_rad, tilt_rate_max_radps=th.tilt_rate_radps,
+            tilt_acc_max_radps2=th.tilt_acceleration_radps2, washout_acc_max_mps2=p.washout_acceleration_max_mps2,
+            washout_jerk_max_mps3=p.washout_jerk_max_mps3, washout_kp_1ps2=w * w,
+            washout_kd_1ps=2.0 * p.washout_damping_ratio * w,
+        )
+
+    def initial_state(self, *, a_x_mps2: float = 0.0, a_y_mps2: float = 0.0) -> IdealMcaState:
+        """At rest at the origin, untilted, with the tilt low-passes settled on the (scaled) vehicle
+        acceleration ``a_x_mps2, a_y_mps2`` (a run without a state starts from its first sample)."""
+        vals = STATE.empty()
+        vals[STATE.lp_x_mps2] = self.params.scale * float(a_x_mps2)
+        vals[STATE.lp_y_mps2] = self.params.scale * float(a_y_mps2)
+        if not np.all(np.isfinite(vals)):
+            raise ParameterError("initial_state: accelerations must be finite")
+        return IdealMcaState(vals)
+
+    def step(self, state: IdealMcaState, inputs: Mapping[str, ArrayLike], dt_s: float) -> McaResult:
+        """Consume one input sample ``dt_s`` after ``state``."""
+        return self.simulate(step_time(state, dt_s), one_sample(inputs, INPUTS), state, dt_s=dt_s)
+
+    def simulate(self, t_s: ArrayLike, inputs: Mapping[str, ArrayLike], state: IdealMcaState | None = None,
+                 *, dt_s: float | None = None) -> McaResult:
+        """Consume the samples of ``t_s`` with inputs ``a_x_mps2, a_y_mps2, yaw_rate_radps`` (virtual
+        vehicle, body frame); the summary covers these samples.
+
+        Returns
+        -------
+        McaResult
+            With ``state`` after the last sample (resuming from it equals one pass).
+        """
+        t, dt = run_times(t_s, state, dt_s)
+        missing = [c for c in INPUTS if c not in inputs]
+        if missing:
+            raise ParameterError(f"inputs need {', '.join(INPUTS)}; missing {', '.join(missing)}")
+        ax, ay, r = (signal(inputs[c], name=c, n=t.size) for c in INPUTS)
+        if state is None:
+            state = self.initial_state(a_x_mps2=ax[0], a_y_mps2=ay[0])
+        st = state.writable()
+        out = np.empty((t.size, OUT.size))
+        ideal_mca_kernel(self.parameter_array(dt), st, ax, ay, r, dt, out)
+        ch = {name: out[:, i] for i, name in enumerate(COLUMNS)}
+        fx, fy = head_specific_force(ch["a_cmd_x_mps2"], ch["a_cmd_y_mps2"], ch["a_washout_x_mps2"],
+                                     ch["a_washout_y_mps2"], ch["psi_rad"], ch["tilt_x_rad"], ch["tilt_y_rad"])
+        ch["f_head_x_mps2"], ch["f_head_y_mps2"] = fx, fy
+        ch["f_error_x_mps2"] = fx - ch["a_ref_x_mps2"]
+        ch["f_error_y_mps2"] = fy - ch["a_ref_y_mps2"]
+        summary = _summary(ch, dt, self.params, self.thresholds, self.driving_area)
+        return McaResult(t, ch, summary, state.after(st, t[-1], dt, t.size))
 
 
 def head_specific_force(a_cmd_x, a_cmd_y, a_wo_x, a_wo_y, psi, tilt_x, tilt_y, g: float = G):
@@ -162,20 +259,9 @@ def _events(mask: NDArray[np.bool_], dt: float) -> dict[str, float]:
 
 
 def _check_inputs(t_s, a_x, a_y, yaw_rate) -> tuple[np.ndarray, ...]:
-    arrays = [np.asarray(v, dtype=np.float64) for v in (t_s, a_x, a_y, yaw_rate)]
-    names = ("t_s", "a_x_mps2", "a_y_mps2", "yaw_rate_radps")
-    n = arrays[0].size
-    for name, arr in zip(names, arrays):
-        if arr.ndim != 1 or arr.size != n:
-            raise ParameterError(f"{name}: must be a 1-D array of the same length as t_s ({n})")
-        if not np.all(np.isfinite(arr)):
-            raise ParameterError(f"{name}: contains NaN or inf; clean the scenario first")
-    if n < 2:
-        raise ParameterError("the scenario needs at least two samples")
-    dt = np.diff(arrays[0])
-    if np.any(dt <= 0) or np.ptp(dt) > 1e-6 * dt.mean():
-        raise ParameterError("t_s must increase uniformly; resample the scenario first")
-    return tuple(arrays)
+    t, _ = time_vector(t_s)
+    names = ("a_x_mps2", "a_y_mps2", "yaw_rate_radps")
+    return (t, *(signal(v, name=nm, n=t.size) for nm, v in zip(names, (a_x, a_y, yaw_rate))))
 
 
 def ideal_mca(
@@ -210,27 +296,9 @@ def ideal_mca(
     -------
     McaResult
     """
-    params = params or IdealMcaParams()
-    th = thresholds or PerceptionThresholds()
     area = driving_area or DrivingArea(shape="circle", radius_m=150.0)
-    t, ax, ay, r = _check_inputs(t_s, a_x_mps2, a_y_mps2, yaw_rate_radps)
-    dt = float(t[1] - t[0])
-    tx, ty = params.time_constants()
-    w = params.washout_natural_frequency_radps
-    out = np.empty((t.size, len(COLUMNS)))
-    ideal_mca_kernel(
-        ax, ay, r, dt, params.scale, params.yaw_scale, -math.expm1(-dt / tx), -math.expm1(-dt / ty), G,
-        th.tilt_max_rad, th.tilt_rate_radps, th.tilt_acceleration_radps2,
-        params.washout_acceleration_max_mps2, params.washout_jerk_max_mps3, w * w,
-        2.0 * params.washout_damping_ratio * w, out,
-    )
-    ch = {name: out[:, i] for i, name in enumerate(COLUMNS)}
-    fx, fy = head_specific_force(ch["a_cmd_x_mps2"], ch["a_cmd_y_mps2"], ch["a_washout_x_mps2"],
-                                 ch["a_washout_y_mps2"], ch["psi_rad"], ch["tilt_x_rad"], ch["tilt_y_rad"])
-    ch["f_head_x_mps2"], ch["f_head_y_mps2"] = fx, fy
-    ch["f_error_x_mps2"] = fx - ch["a_ref_x_mps2"]
-    ch["f_error_y_mps2"] = fy - ch["a_ref_y_mps2"]
-    return McaResult(t, ch, _summary(ch, dt, params, th, area))
+    model = IdealMca(params or IdealMcaParams(), thresholds or PerceptionThresholds(), area)
+    return model.simulate(t_s, {"a_x_mps2": a_x_mps2, "a_y_mps2": a_y_mps2, "yaw_rate_radps": yaw_rate_radps})
 
 
 def _summary(ch, dt, params, th, area) -> dict:

@@ -133,6 +133,9 @@ class Tyre(_Frozen):
         sqrt(rho) times the static one).
     damping_ratio : float, -
         Viscous damping as damping ratio of the rolling heave mode.
+
+    The characteristic's physics (inverse, slope, rolling law) is in
+    ``wmds.tyre.VerticalCharacteristic.of(tyre)``.
     """
 
     kind: Literal["solid", "pneumatic"]
@@ -146,24 +149,6 @@ class Tyre(_Frozen):
     static_c2_npm: float = Field(gt=0.0, le=1.0e9)
     rolling_stiffness_factor: float = Field(1.0, gt=0.0, le=1.0)
     damping_ratio: float = Field(0.1, ge=0.0, lt=1.0)
-
-    def static_force_n(self, deflection_m: float | np.ndarray) -> float | np.ndarray:
-        """Static tyre force F(d) = c1 d^2 + c2 d for deflection d >= 0, N."""
-        d = np.maximum(deflection_m, 0.0)
-        return self.static_c1_npm2 * d * d + self.static_c2_npm * d
-
-    def static_deflection_m(self, load_n: float) -> float:
-        """Deflection at a static load (inverse of :meth:`static_force_n`), m."""
-        if load_n < 0:
-            raise ValueError("load_n must be >= 0")
-        c1, c2 = self.static_c1_npm2, self.static_c2_npm
-        if c1 == 0.0:
-            return load_n / c2
-        return (-c2 + math.sqrt(c2 * c2 + 4.0 * c1 * load_n)) / (2.0 * c1)
-
-    def linearised_stiffness_npm(self, load_n: float) -> float:
-        """Slope dF/dd of the static characteristic at a load, N/m."""
-        return 2.0 * self.static_c1_npm2 * self.static_deflection_m(load_n) + self.static_c2_npm
 
 
 class Drive(_Frozen):
@@ -181,6 +166,11 @@ class Drive(_Frozen):
     torque_lag_s : float, s
         First-order lag of the motor torque.
     controller_continuous_current_a, controller_peak_current_a : float, A
+    rotor_inertia_kgm2 : float, kg m^2
+        Motor rotor [chosen 0.0421: the EMRAX 228 datasheet's 421 kg cm^2, not in the theses].
+    wheel_side_inertia_kgm2 : float, kg m^2
+        Wheel, rim and gearbox on the wheel side [chosen 0.15]. The inertia reduced to the wheel is
+        rotor_inertia_kgm2 gear_ratio^2 + wheel_side_inertia_kgm2 (1.2 kg m^2 for MORPHEUS).
     """
 
     motor: str = ""
@@ -193,6 +183,8 @@ class Drive(_Frozen):
     torque_lag_s: float = Field(0.005, ge=0.0, le=1.0)
     controller_continuous_current_a: float | None = Field(None, gt=0.0)
     controller_peak_current_a: float | None = Field(None, gt=0.0)
+    rotor_inertia_kgm2: float = Field(0.0421, ge=0.0, le=100.0)
+    wheel_side_inertia_kgm2: float = Field(0.15, ge=0.0, le=1.0e3)
 
     @model_validator(mode="after")
     def _consistent(self) -> Drive:
@@ -203,11 +195,23 @@ class Drive(_Frozen):
         if (self.controller_continuous_current_a and self.controller_peak_current_a
                 and self.controller_continuous_current_a > self.controller_peak_current_a):
             raise ValueError("controller_continuous_current_a must not exceed controller_peak_current_a")
+        if self.rotor_inertia_kgm2 * self.gear_ratio ** 2 + self.wheel_side_inertia_kgm2 <= 0.0:
+            raise ValueError("rotor_inertia_kgm2 and wheel_side_inertia_kgm2 are both zero: the wheel needs an "
+                             "inertia; give at least one of them")
         return self
 
 
 class Steering(_Frozen):
-    """Steering drive of one wheel unit (infinitely steerable).
+    """Steering drive of one wheel unit (infinitely steerable), position controlled.
+
+    The drive is a cascade of a position loop and a rate loop with a torque limit, tuned from
+    the required 90 deg step time T_90 (``wmds.platform.SteeringDrive``): the torque limit is
+    J acc_max with acc_max = 4 (pi/2) / (f T_90)^2, so the time-optimal 90 deg step takes f T_90;
+    the rate limit is ``rate_limit_factor`` sqrt(acc_max pi/2) (or ``rate_max_radps``); the
+    position gain kp = ``position_gain_per_step_time`` / T_90 and the rate gain
+    kv = ``rate_gain_per_step_time`` / T_90; the position loop decelerates at
+    ``deceleration_fraction`` acc_max. With the defaults a 90 deg step settles within 2 % in
+    about T_90.
 
     Attributes
     ----------
@@ -217,12 +221,31 @@ class Steering(_Frozen):
         Inertia of the wheel unit about its steering axis.
     step_90deg_time_s : float, s
         Required (or achieved) time for a 90 deg steering step.
+    step_time_fraction : float, -
+        f above [chosen 1.05].
+    rate_limit_factor : float, -
+        [chosen 1.25: the rate limit leaves the time-optimal step nearly bang-bang].
+    rate_max_radps : float or None, rad/s
+        Explicit rate limit instead of the factor [chosen None].
+    position_gain_per_step_time : float, -
+        kp T_90 [chosen 12].
+    rate_gain_per_step_time : float, -
+        kv T_90 [chosen 50]; the rate loop is discretised exactly, (1 - exp(-kv dt)) / dt, so its
+        behaviour does not depend on the simulation step.
+    deceleration_fraction : float, -
+        [chosen 0.8: the position loop brakes below the torque limit, so it does not overshoot].
     """
 
     motor: str = ""
     gear_ratio: float = Field(gt=0.0, le=1000.0)
     inertia_kgm2: float = Field(gt=0.0, le=1.0e4)
     step_90deg_time_s: float = Field(gt=0.0, le=10.0)
+    step_time_fraction: float = Field(1.05, gt=0.1, le=10.0)
+    rate_limit_factor: float = Field(1.25, gt=0.1, le=100.0)
+    rate_max_radps: float | None = Field(None, gt=0.0, le=1.0e4)
+    position_gain_per_step_time: float = Field(12.0, gt=0.0, le=1.0e4)
+    rate_gain_per_step_time: float = Field(50.0, gt=0.0, le=1.0e5)
+    deceleration_fraction: float = Field(0.8, gt=0.0, le=1.0)
 
 
 class WheelUnit(_Frozen):

@@ -6,8 +6,8 @@
 - the case analysis: :func:`classify_case` (cases 1.1.1, 1.1.2, 1.2, 2.1.1, 2.1.2, 2.2);
 - the campaigns on the virtual prototype: :class:`LatencyParams`, :class:`LatencyCondition`,
   :func:`run_condition`, :func:`campaign_conditions`, :func:`latency_study` (verdict against
-  the limits, comparison with passenger cars :data:`PASSENGER_CARS`),
-  :func:`latency_summary_for_report`.
+  the limits, comparison with passenger cars :data:`PASSENGER_CARS`), returning a
+  :class:`LatencyStudy`, and :func:`latency_summary_for_report` (:class:`LatencySummary`).
 
 See docs/latency.md.
 """
@@ -24,9 +24,19 @@ from wmds.latency._study import (
     CAR_LATERAL_RESPONSE_S,
     PASSENGER_CARS,
     STEER_90DEG_REQUIREMENT_S,
+    CarComparison,
+    CarComparisonRow,
+    CaseSummary,
     ConditionRun,
+    LatencyCaseResult,
     LatencyCondition,
     LatencyParams,
+    LatencyStudy,
+    LatencySummary,
+    LatencyVerdict,
+    LowerLimit,
+    MeasurementFilterInfo,
+    NotReached,
     campaign_conditions,
     latency_study,
     latency_summary_for_report,
@@ -34,23 +44,37 @@ from wmds.latency._study import (
 )
 
 __all__ = [
-    "CAR_LATERAL_RESPONSE_S",
-    "CASES",
-    "CASE_DESCRIPTIONS",
-    "ConditionRun",
+    # indicators and the measurement model
     "Indicators",
-    "LatencyCase",
-    "LatencyCondition",
-    "LatencyParams",
-    "PASSENGER_CARS",
-    "STEER_90DEG_REQUIREMENT_S",
-    "campaign_conditions",
-    "classify_case",
     "filter_group_delay_s",
     "indicator_times",
-    "latency_study",
-    "latency_summary_for_report",
     "measurement_filter",
     "measurement_noise",
+    # cases
+    "CASES",
+    "CASE_DESCRIPTIONS",
+    "LatencyCase",
+    "classify_case",
+    # campaigns on the virtual prototype
+    "CAR_LATERAL_RESPONSE_S",
+    "PASSENGER_CARS",
+    "STEER_90DEG_REQUIREMENT_S",
+    "ConditionRun",
+    "LatencyCondition",
+    "LatencyParams",
+    "campaign_conditions",
     "run_condition",
+    # the study and its results
+    "latency_study",
+    "latency_summary_for_report",
+    "CarComparison",
+    "CarComparisonRow",
+    "CaseSummary",
+    "LatencyCaseResult",
+    "LatencyStudy",
+    "LatencySummary",
+    "LatencyVerdict",
+    "LowerLimit",
+    "MeasurementFilterInfo",
+    "NotReached",
 ]

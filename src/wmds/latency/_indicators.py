@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from wmds._errors import ParameterError
+from wmds._validate import increasing, signal
 
 
 @dataclass(frozen=True)
@@ -89,12 +90,8 @@ def indicator_times(
     -------
     Indicators
     """
-    t = np.asarray(t_s, float)
-    a = np.asarray(a_mps2, float)
-    if t.ndim != 1 or a.shape != t.shape or t.size < 2:
-        raise ParameterError("t_s and a_mps2 must be 1-D arrays of the same length (at least 2)")
-    if not np.all(np.diff(t) > 0):
-        raise ParameterError("t_s must increase strictly")
+    t = increasing(t_s, name="t_s")
+    a = signal(a_mps2, name="a_mps2", n=t.size)
     if not (t[0] <= t_step_s <= t[-1]):
         raise ParameterError(f"t_step_s = {t_step_s} lies outside the record [{t[0]}, {t[-1]}] s")
     if not (gain_threshold_mps2 > 0 and math.isfinite(gain_threshold_mps2)):

@@ -12,12 +12,13 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 from numpy.typing import NDArray
 
 from wmds._errors import ParameterError
+from wmds._results import Result, json_field
 from wmds.design import Design
 from wmds.latency._cases import CASES, classify_case, wrap_angle
 from wmds.latency._indicators import (
@@ -404,15 +405,386 @@ def campaign_conditions(params: LatencyParams | None = None) -> list[LatencyCond
     return c
 
 
-def _steer_90deg_time_s(design: Design) -> float:
-    """Time-optimal rest-to-rest 90 deg steering step with the platform model's limits."""
-    from wmds.platform import PlatformParams, steering_step_time
-    from wmds.platform import _kernels as K
-    from wmds.platform._dynamics import pack_parameters
-    from wmds.tyre import MagicFormula
+@dataclass(frozen=True)
+class LatencyCaseResult(Result):
+    """The indicators of one condition of the study (from :attr:`ConditionRun.entry`).
 
-    par = pack_parameters(design, MagicFormula.for_tyre(design.wheel_unit.tyre), PlatformParams(), 1e-3)
-    return steering_step_time(math.pi / 2, par[K.PAR["steer_rate_max"]], par[K.PAR["steer_acc_max"]])
+    Attributes
+    ----------
+    case : str
+        Case of the classifier (``1.1.1`` ... ``2.2``).
+    campaign, kind, direction : str
+        As in :class:`LatencyCondition`.
+    amplitude_mps2 : float, m/s^2
+        Signed step target (steering steps: the demand's signed peak).
+    speed_mps : float, m/s
+        Initial speed.
+    misalignment_deg, heading_offset_deg : float, deg
+        Wheel misalignment against the demand, platform heading minus the virtual car's.
+    measurable : bool
+        False only where the car's own response stays below the gain threshold.
+    reached : bool
+        Every repetition crossed both levels.
+    repetitions_reached : int
+        Repetitions that crossed both levels.
+    iacl50_s, iacl50_max_s : float or None, s
+        IACL_50% mean and worst over the repetitions (raw, as measured; None: a repetition
+        never reached the level).
+    iaclgain_s, iaclgain_min_s, iaclgain_max_s : float or None, s
+        IACL_gain mean, fastest and worst.
+    vehicle_iacl50_s, vehicle_iaclgain_s : float or None, s
+        The demand's own indicators (unfiltered: the virtual car's response).
+    ideal_iacl50_s, ideal_iaclgain_s : float or None, s
+        The demand's indicators through the measurement filter (an ideal platform's).
+    raw_iacl50_s, raw_iaclgain_s : float or None, s
+        The platform's indicators, unfiltered and noise-free.
+    onset_iaclgain_s : float or None, s
+        ``raw_iaclgain_s`` minus the car's own (the lower-limit measure).
+    peak_mps2, cross_axis_peak_mps2 : float, m/s^2
+        Peak along the demand (signed) and across it (filtered, noise-free).
+    beyond_friction : bool
+        The demand exceeded the friction after the step.
+    steer_settle_s : float or None, s
+        Settling of wheel 1 within 2 % of its turn (standstill re-orientations only).
+    condition : LatencyCondition
+        The simulated condition.
+    """
+
+    case: str
+    campaign: str
+    kind: str
+    direction: str
+    amplitude_mps2: float
+    speed_mps: float
+    misalignment_deg: float
+    heading_offset_deg: float
+    measurable: bool
+    reached: bool
+    repetitions_reached: int
+    iacl50_s: float | None
+    iacl50_max_s: float | None
+    iaclgain_s: float | None
+    iaclgain_min_s: float | None
+    iaclgain_max_s: float | None
+    vehicle_iacl50_s: float | None
+    vehicle_iaclgain_s: float | None
+    ideal_iacl50_s: float | None
+    ideal_iaclgain_s: float | None
+    raw_iacl50_s: float | None
+    raw_iaclgain_s: float | None
+    onset_iaclgain_s: float | None
+    peak_mps2: float
+    cross_axis_peak_mps2: float
+    beyond_friction: bool
+    steer_settle_s: float | None
+    condition: LatencyCondition
+
+    @classmethod
+    def from_run(cls, run: ConditionRun) -> LatencyCaseResult:
+        """The typed entry of a :func:`run_condition` result."""
+        return cls(**{**run.entry, "condition": run.condition})
+
+
+@dataclass(frozen=True)
+class CaseSummary(Result):
+    """Worst latency of the measurable conditions of one case.
+
+    Attributes
+    ----------
+    wmds_iacl50_max_s, wmds_iaclgain_max_s : float or None, s
+        Worst IACL_50% and IACL_gain, the simulator's part (the virtual car's own response time
+        subtracted; None if a condition was not reached).
+    conditions : int
+        Measurable conditions of the case.
+    not_reached : int
+        Of them, not reached.
+    """
+
+    wmds_iacl50_max_s: float | None
+    wmds_iaclgain_max_s: float | None
+    conditions: int
+    not_reached: int
+
+
+@dataclass(frozen=True)
+class NotReached(Result):
+    """A measurable condition whose levels were missed in some repetition.
+
+    Attributes
+    ----------
+    case, campaign, kind, direction : str
+    amplitude_mps2 : float, m/s^2
+    speed_mps : float, m/s
+    misalignment_deg : float, deg
+    peak_mps2 : float, m/s^2
+        Peak reached along the demand.
+    repetitions_reached : int
+    """
+
+    case: str
+    campaign: str
+    kind: str
+    direction: str
+    amplitude_mps2: float
+    speed_mps: float
+    misalignment_deg: float
+    peak_mps2: float
+    repetitions_reached: int
+
+
+@dataclass(frozen=True)
+class LowerLimit(Result):
+    """The lower limit: the motion cue must not lead the visual one.
+
+    Attributes
+    ----------
+    visual_latency_s : float, s
+        Latency of the visual system.
+    fastest_iaclgain_s : float or None, s
+        Earliest gain crossing (unfiltered, noise-free, the car's own time subtracted).
+    fastest_case : str or None
+        Its case.
+    margin_s : float or None, s
+        ``fastest_iaclgain_s - visual_latency_s``.
+    passed : bool
+        Margin >= 0 (JSON key ``pass``).
+    """
+
+    visual_latency_s: float
+    fastest_iaclgain_s: float | None
+    fastest_case: str | None
+    margin_s: float | None
+    passed: bool = json_field(key="pass")
+
+
+@dataclass(frozen=True)
+class LatencyVerdict(Result):
+    """The verdict against the limits.
+
+    Attributes
+    ----------
+    passed : bool
+        Both worst latencies reached and within their limits (JSON key ``pass``).
+    iacl50_limit_s, iacl50_worst_s, iacl50_margin_s : float (or None), s
+        Limit, worst value (simulator's part) and limit minus worst of IACL_50%.
+    iaclgain_limit_s, iaclgain_worst_s, iaclgain_margin_s : float (or None), s
+        The same for IACL_gain.
+    not_reached : tuple of NotReached
+    not_measurable : int
+        Conditions left out (the demand stays below the gain threshold).
+    lower_limit : LowerLimit
+    basis : str
+        How the verdict is formed.
+    """
+
+    passed: bool = json_field(key="pass")
+    iacl50_limit_s: float
+    iacl50_worst_s: float | None
+    iacl50_margin_s: float | None
+    iaclgain_limit_s: float
+    iaclgain_worst_s: float | None
+    iaclgain_margin_s: float | None
+    not_reached: tuple[NotReached, ...]
+    not_measurable: int
+    lower_limit: LowerLimit
+    basis: str
+
+
+@dataclass(frozen=True)
+class CarComparisonRow(Result):
+    """One row of the comparison with passenger cars (IACL_50% when accelerating).
+
+    Attributes
+    ----------
+    condition : str
+        Initial condition ("standstill", "low speed", ...).
+    electric_vehicle, combustion_vehicle : str
+        The cars of the source.
+    electric_iacl50_s, combustion_iacl50_s : float, s
+        Their IACL_50%.
+    wmds_iacl50_s : float or None, s
+        The WMDS's (longitudinal step; raw, mean over repetitions).
+    wmds_speed_mps : float, m/s
+        Initial speed of the WMDS condition.
+    wmds_case : str
+        Its case.
+    """
+
+    condition: str
+    electric_vehicle: str
+    electric_iacl50_s: float
+    combustion_vehicle: str
+    combustion_iacl50_s: float
+    wmds_iacl50_s: float | None
+    wmds_speed_mps: float
+    wmds_case: str
+
+
+@dataclass(frozen=True)
+class CarComparison(Result):
+    """The WMDS against passenger cars.
+
+    Attributes
+    ----------
+    rows : tuple of CarComparisonRow
+    car_lateral_response_s : float, s
+        Lateral response of regular cars (yaw rate to steering).
+    wmds_worst_lateral_iacl50_s : float or None, s
+        Worst lateral IACL_50% of the WMDS (simulator's part).
+    """
+
+    rows: tuple[CarComparisonRow, ...]
+    car_lateral_response_s: float
+    wmds_worst_lateral_iacl50_s: float | None
+
+
+@dataclass(frozen=True)
+class MeasurementFilterInfo(Result):
+    """The measurement filter applied before the indicators.
+
+    Attributes
+    ----------
+    kind : str
+    order : int
+    cutoff_hz : float, Hz
+    group_delay_s : float, s
+        Its low-frequency group delay.
+    compensated : bool
+        Whether the indicators are corrected for it (False).
+    """
+
+    kind: str
+    order: int
+    cutoff_hz: float
+    group_delay_s: float
+    compensated: bool
+
+
+@dataclass(frozen=True)
+class LatencyStudy(Result):
+    """Result of :func:`latency_study`; ``to_dict()`` is the ``wmds latency --json`` output.
+
+    Attributes
+    ----------
+    design : str
+    quick : bool
+        The reduced campaign.
+    params : LatencyParams
+        The parameters (JSON: ``dataclasses.asdict``).
+    signal : str
+        What was measured.
+    cases : tuple of LatencyCaseResult
+        One per condition of the campaigns.
+    per_case : dict of str to CaseSummary
+        Per case met by a measurable condition.
+    worst_case : str
+        Case of the worst IACL_50% (simulator's part).
+    worst_iacl50_s : float or None, s
+        That worst value (None: not reached).
+    worst_condition : LatencyCondition
+        Its condition (to redraw it).
+    worst_gain_case : str
+        Case of the worst IACL_gain.
+    worst_iaclgain_s : float or None, s
+    steer_90deg_step_s : float, s
+        Time-optimal 90 deg steering step with the model's limits.
+    steer_90deg_measured_s : float or None, s
+        Settling of the simulated 90 deg re-orientations (worst).
+    steer_90deg_requirement_s : float, s
+        The full-scale requirement.
+    verdict : LatencyVerdict
+    comparison : CarComparison
+    filter : MeasurementFilterInfo
+    noise_rms_mps2 : float, m/s^2
+        Sensor noise before the filter.
+    repetitions : int
+        Noise realisations per condition.
+    gain_threshold_mps2 : float, m/s^2
+        IACL_gain threshold.
+    hexapod_dead_time_s : float, s
+        The design's hexapod dead time (not included).
+    hexapod_dead_time_included : bool
+    elapsed_s : float, s
+        Wall time.
+    """
+
+    design: str
+    quick: bool
+    params: LatencyParams
+    signal: str
+    cases: tuple[LatencyCaseResult, ...]
+    per_case: dict[str, CaseSummary]
+    worst_case: str
+    worst_iacl50_s: float | None
+    worst_condition: LatencyCondition
+    worst_gain_case: str
+    worst_iaclgain_s: float | None
+    steer_90deg_step_s: float
+    steer_90deg_measured_s: float | None
+    steer_90deg_requirement_s: float
+    verdict: LatencyVerdict
+    comparison: CarComparison
+    filter: MeasurementFilterInfo
+    noise_rms_mps2: float
+    repetitions: int
+    gain_threshold_mps2: float
+    hexapod_dead_time_s: float
+    hexapod_dead_time_included: bool
+    elapsed_s: float
+
+
+@dataclass(frozen=True)
+class LatencySummary(Result):
+    """Result of :func:`latency_summary_for_report`: headline fields of the quick campaign's
+    :class:`LatencyStudy` (same names, units and meaning).
+
+    Attributes
+    ----------
+    design : str
+    quick : bool
+    worst_case, worst_gain_case : str
+        Cases of the worst IACL_50% and IACL_gain.
+    worst_iacl50_s, worst_iaclgain_s : float or None, s
+        Those worst values, simulator's part (None: not reached).
+    steer_90deg_step_s, steer_90deg_requirement_s : float, s
+        Time-optimal 90 deg steering step and the full-scale requirement.
+    steer_90deg_measured_s : float or None, s
+        Settling of the simulated 90 deg re-orientations.
+    verdict : LatencyVerdict
+    comparison : CarComparison
+    per_case : dict of str to CaseSummary
+    worst_condition : LatencyCondition
+    filter : MeasurementFilterInfo
+    gain_threshold_mps2 : float, m/s^2
+    params : LatencyParams
+    elapsed_s : float, s
+        Wall time of the study.
+    """
+
+    design: str
+    quick: bool
+    worst_case: str
+    worst_iacl50_s: float | None
+    worst_gain_case: str
+    worst_iaclgain_s: float | None
+    steer_90deg_step_s: float
+    steer_90deg_measured_s: float | None
+    steer_90deg_requirement_s: float
+    verdict: LatencyVerdict
+    comparison: CarComparison
+    per_case: dict[str, CaseSummary]
+    worst_condition: LatencyCondition
+    filter: MeasurementFilterInfo
+    gain_threshold_mps2: float
+    params: LatencyParams
+    elapsed_s: float
+
+
+def _steer_90deg_time_s(design: Design) -> float:
+    """Time-optimal rest-to-rest 90 deg steering step with the steering drive's limits."""
+    from wmds.platform import SteeringDrive
+
+    return SteeringDrive.from_design(design).step_time_s(math.pi / 2)
 
 
 def _minus(a: float | None, b: float | None) -> float:
@@ -420,12 +792,18 @@ def _minus(a: float | None, b: float | None) -> float:
     return math.inf if a is None else a - (b or 0.0)
 
 
+def _wmds50(e: LatencyCaseResult) -> float:
+    """Simulator's part of the worst IACL_50% (the car's own time subtracted); inf: not reached."""
+    return _minus(e.iacl50_max_s, e.vehicle_iacl50_s)
+
+
+def _wmdsg(e: LatencyCaseResult) -> float:
+    """Simulator's part of the worst IACL_gain; inf: not reached."""
+    return _minus(e.iaclgain_max_s, e.vehicle_iaclgain_s)
+
+
 def _finite(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
-
-
-def _severity(e: dict) -> tuple:
-    return (e["_wmds50"], CASES.index(e["case"]))
 
 
 def latency_study(
@@ -434,7 +812,7 @@ def latency_study(
     params: LatencyParams | None = None,
     quick: bool = False,
     progress: Callable[[int, int, str], None] | None = None,
-) -> dict:
+) -> LatencyStudy:
     """Run the latency campaigns on the virtual prototype and judge them against the limits.
 
     Parameters
@@ -449,8 +827,8 @@ def latency_study(
 
     Returns
     -------
-    dict
-        JSON-ready: ``cases`` (one entry per condition: ``case``, ``campaign``, ``direction``,
+    LatencyStudy
+        ``to_dict()`` is the ``--json`` output: ``cases`` (one entry per condition: ``case``, ``campaign``, ``direction``,
         ``amplitude_mps2``, ``speed_mps``, ``misalignment_deg``, ``heading_offset_deg``,
         ``iacl50_s`` (mean over repetitions), ``iacl50_max_s``, ``iaclgain_s``,
         ``iaclgain_min_s``, ``iaclgain_max_s`` (raw, as measured; null where a repetition never
@@ -467,8 +845,8 @@ def latency_study(
         ``not_reached``); ``steer_90deg_step_s`` (time-optimal with the model's limits),
         ``steer_90deg_measured_s`` (settling of the simulated 90 deg re-orientation);
         ``verdict`` (``pass``, worst values and margins, ``not_reached``, ``not_measurable``,
-        ``lower_limit``); ``comparison``; ``params`` (``dataclasses.asdict`` of the
-        parameters); ``filter``, ``noise_rms_mps2``, ``repetitions``, ``signal``,
+        ``lower_limit``); ``comparison``; ``params`` (the :class:`LatencyParams`; JSON:
+        ``dataclasses.asdict``); ``filter``, ``noise_rms_mps2``, ``repetitions``, ``signal``,
         ``hexapod_dead_time_s``, ``elapsed_s``.
     """
     t0 = time.perf_counter()
@@ -478,104 +856,95 @@ def latency_study(
     car_conds = [LatencyCondition("cars", "step", "longitudinal", p.step_amplitude_mps2, v)
                  for v in p.comparison_speeds_mps]
     total = len(conds) + len(car_conds)
-    entries = []
+    entries: list[LatencyCaseResult] = []
     for k, cond in enumerate(conds + car_conds):
-        entries.append(run_condition(design, cond, p).entry)
+        entries.append(LatencyCaseResult.from_run(run_condition(design, cond, p)))
         if progress is not None:
             progress(k + 1, total, f"{cond.campaign} {cond.direction} {cond.speed_mps:g} m/s")
     cases, cars = entries[: len(conds)], entries[len(conds):]
-    for e in entries:
-        # simulator's part (the car's own time subtracted); a level not reached: infinitely late
-        e["_wmds50"] = _minus(e["iacl50_max_s"], e["vehicle_iacl50_s"])
-        e["_wmdsg"] = _minus(e["iaclgain_max_s"], e["vehicle_iaclgain_s"])
-    judged = [e for e in cases if e["measurable"]]
+    judged = [e for e in cases if e.measurable]
     if not judged:
         raise ParameterError("no condition is measurable (every demand stays below the gain threshold); "
                              "check the campaign parameters")
-    worst = max(judged, key=_severity)
-    worst_g = max(judged, key=lambda e: (e["_wmdsg"], CASES.index(e["case"])))
-    onsets = [e for e in judged if e["onset_iaclgain_s"] is not None]
-    fastest = min(onsets, key=lambda e: e["onset_iaclgain_s"]) if onsets else None
+    worst = max(judged, key=lambda e: (_wmds50(e), CASES.index(e.case)))
+    worst_g = max(judged, key=lambda e: (_wmdsg(e), CASES.index(e.case)))
+    onsets = [e for e in judged if e.onset_iaclgain_s is not None]
+    fastest = min(onsets, key=lambda e: e.onset_iaclgain_s) if onsets else None
     per_case = {}
     for name in CASES:
-        sel = [e for e in judged if e["case"] == name]
+        sel = [e for e in judged if e.case == name]
         if sel:
-            per_case[name] = {"wmds_iacl50_max_s": _finite(max(e["_wmds50"] for e in sel)),
-                              "wmds_iaclgain_max_s": _finite(max(e["_wmdsg"] for e in sel)),
-                              "conditions": len(sel), "not_reached": sum(not e["reached"] for e in sel)}
-    w50, wg = _finite(worst["_wmds50"]), _finite(worst_g["_wmdsg"])
-    not_reached = [{"case": e["case"], "campaign": e["campaign"], "kind": e["kind"], "direction": e["direction"],
-                    "amplitude_mps2": e["amplitude_mps2"], "speed_mps": e["speed_mps"],
-                    "misalignment_deg": e["misalignment_deg"], "peak_mps2": e["peak_mps2"],
-                    "repetitions_reached": e["repetitions_reached"]} for e in judged if not e["reached"]]
-    lower = fastest["onset_iaclgain_s"] if fastest is not None else None
-    verdict = {
-        "pass": bool(w50 is not None and wg is not None and w50 <= p.iacl50_limit_s and wg <= p.iaclgain_limit_s),
-        "iacl50_limit_s": p.iacl50_limit_s, "iacl50_worst_s": w50,
-        "iacl50_margin_s": None if w50 is None else p.iacl50_limit_s - w50,
-        "iaclgain_limit_s": p.iaclgain_limit_s, "iaclgain_worst_s": wg,
-        "iaclgain_margin_s": None if wg is None else p.iaclgain_limit_s - wg,
-        "not_reached": not_reached,
-        "not_measurable": len(cases) - len(judged),
-        "lower_limit": {"visual_latency_s": p.visual_latency_s, "fastest_iaclgain_s": lower,
-                        "fastest_case": fastest["case"] if fastest is not None else None,
-                        "margin_s": None if lower is None else lower - p.visual_latency_s,
-                        "pass": bool(lower is not None and lower >= p.visual_latency_s)},
-        "basis": ("upper limits: worst repetition as measured (filtered, filter delay not compensated), the "
-                  "virtual car's own response time subtracted; a condition whose level is missed in any "
-                  "repetition is not reached (infinite latency: fail, worst and margin null); lower limit: "
-                  "the earliest gain crossing of the unfiltered, noise-free acceleration at the driver, the "
-                  "virtual car's own time subtracted"),
-    }
-    comparison = {"rows": [], "car_lateral_response_s": CAR_LATERAL_RESPONSE_S}
+            per_case[name] = CaseSummary(wmds_iacl50_max_s=_finite(max(_wmds50(e) for e in sel)),
+                                         wmds_iaclgain_max_s=_finite(max(_wmdsg(e) for e in sel)),
+                                         conditions=len(sel), not_reached=sum(not e.reached for e in sel))
+    w50, wg = _finite(_wmds50(worst)), _finite(_wmdsg(worst_g))
+    not_reached = tuple(NotReached(case=e.case, campaign=e.campaign, kind=e.kind, direction=e.direction,
+                                   amplitude_mps2=e.amplitude_mps2, speed_mps=e.speed_mps,
+                                   misalignment_deg=e.misalignment_deg, peak_mps2=e.peak_mps2,
+                                   repetitions_reached=e.repetitions_reached) for e in judged if not e.reached)
+    lower = fastest.onset_iaclgain_s if fastest is not None else None
+    verdict = LatencyVerdict(
+        passed=bool(w50 is not None and wg is not None and w50 <= p.iacl50_limit_s and wg <= p.iaclgain_limit_s),
+        iacl50_limit_s=p.iacl50_limit_s, iacl50_worst_s=w50,
+        iacl50_margin_s=None if w50 is None else p.iacl50_limit_s - w50,
+        iaclgain_limit_s=p.iaclgain_limit_s, iaclgain_worst_s=wg,
+        iaclgain_margin_s=None if wg is None else p.iaclgain_limit_s - wg,
+        not_reached=not_reached,
+        not_measurable=len(cases) - len(judged),
+        lower_limit=LowerLimit(visual_latency_s=p.visual_latency_s, fastest_iaclgain_s=lower,
+                               fastest_case=fastest.case if fastest is not None else None,
+                               margin_s=None if lower is None else lower - p.visual_latency_s,
+                               passed=bool(lower is not None and lower >= p.visual_latency_s)),
+        basis=("upper limits: worst repetition as measured (filtered, filter delay not compensated), the "
+               "virtual car's own response time subtracted; a condition whose level is missed in any "
+               "repetition is not reached (infinite latency: fail, worst and margin null); lower limit: "
+               "the earliest gain crossing of the unfiltered, noise-free acceleration at the driver, the "
+               "virtual car's own time subtracted"),
+    )
     by_label = dict(zip(labels, cars))
+    rows = []
     for cond_name, ev, ev_s, ice, ice_s in PASSENGER_CARS:
         e = by_label[cond_name]
-        comparison["rows"].append({"condition": cond_name, "electric_vehicle": ev, "electric_iacl50_s": ev_s,
-                                   "combustion_vehicle": ice, "combustion_iacl50_s": ice_s,
-                                   "wmds_iacl50_s": e["iacl50_s"], "wmds_speed_mps": e["speed_mps"],
-                                   "wmds_case": e["case"]})
-    lat = [e for e in judged if e["direction"] == "lateral"]
-    comparison["wmds_worst_lateral_iacl50_s"] = _finite(max(e["_wmds50"] for e in lat)) if lat else None
+        rows.append(CarComparisonRow(condition=cond_name, electric_vehicle=ev, electric_iacl50_s=ev_s,
+                                     combustion_vehicle=ice, combustion_iacl50_s=ice_s, wmds_iacl50_s=e.iacl50_s,
+                                     wmds_speed_mps=e.speed_mps, wmds_case=e.case))
+    lat = [e for e in judged if e.direction == "lateral"]
+    comparison = CarComparison(
+        rows=tuple(rows), car_lateral_response_s=CAR_LATERAL_RESPONSE_S,
+        wmds_worst_lateral_iacl50_s=_finite(max(_wmds50(e) for e in lat)) if lat else None)
     steer_opt = _steer_90deg_time_s(design)
-    settles = [e["steer_settle_s"] for e in cases if e["steer_settle_s"] is not None and e["misalignment_deg"] > 89.0]
-    for e in entries:
-        for k in ("_wmds50", "_wmdsg"):
-            e.pop(k)
+    settles = [e.steer_settle_s for e in cases if e.steer_settle_s is not None and e.misalignment_deg > 89.0]
     fc = p.filter_cutoff_hz
-    return {
-        "design": design.name,
-        "quick": bool(quick),
-        "params": asdict(p),
-        "signal": "f_head_mps2: specific force at the driver's head, platform frame, along the demand "
-                  "(the hexapod ideal in the horizontal chain)",
-        "cases": cases,
-        "per_case": per_case,
-        "worst_case": worst["case"],
-        "worst_iacl50_s": w50,
-        "worst_condition": worst["condition"],
-        "worst_gain_case": worst_g["case"],
-        "worst_iaclgain_s": wg,
-        "steer_90deg_step_s": steer_opt,
-        "steer_90deg_measured_s": max(settles) if settles else None,
-        "steer_90deg_requirement_s": STEER_90DEG_REQUIREMENT_S,
-        "verdict": verdict,
-        "comparison": comparison,
-        "filter": {"kind": "butterworth (causal)", "order": int(p.filter_order), "cutoff_hz": fc,
-                   "group_delay_s": filter_group_delay_s(fc, int(p.filter_order)), "compensated": False},
-        "noise_rms_mps2": p.noise_rms_mps2,
-        "repetitions": int(p.repetitions),
-        "gain_threshold_mps2": p.gain_threshold_mps2,
-        "hexapod_dead_time_s": design.hexapod.dead_time_s,
-        "hexapod_dead_time_included": False,
-        "elapsed_s": time.perf_counter() - t0,
-    }
+    return LatencyStudy(
+        design=design.name,
+        quick=bool(quick),
+        params=p,
+        signal="f_head_mps2: specific force at the driver's head, platform frame, along the demand "
+               "(the hexapod ideal in the horizontal chain)",
+        cases=tuple(cases),
+        per_case=per_case,
+        worst_case=worst.case,
+        worst_iacl50_s=w50,
+        worst_condition=worst.condition,
+        worst_gain_case=worst_g.case,
+        worst_iaclgain_s=wg,
+        steer_90deg_step_s=steer_opt,
+        steer_90deg_measured_s=max(settles) if settles else None,
+        steer_90deg_requirement_s=STEER_90DEG_REQUIREMENT_S,
+        verdict=verdict,
+        comparison=comparison,
+        filter=MeasurementFilterInfo(kind="butterworth (causal)", order=int(p.filter_order), cutoff_hz=fc,
+                                     group_delay_s=filter_group_delay_s(fc, int(p.filter_order)), compensated=False),
+        noise_rms_mps2=p.noise_rms_mps2,
+        repetitions=int(p.repetitions),
+        gain_threshold_mps2=p.gain_threshold_mps2,
+        hexapod_dead_time_s=design.hexapod.dead_time_s,
+        hexapod_dead_time_included=False,
+        elapsed_s=time.perf_counter() - t0,
+    )
 
 
-def latency_summary_for_report(design: Design) -> dict:
+def latency_summary_for_report(design: Design) -> LatencySummary:
     """The quick campaign's headline numbers for the main job (about a second)."""
     s = latency_study(design, quick=True)
-    keys = ("design", "quick", "worst_case", "worst_iacl50_s", "worst_gain_case", "worst_iaclgain_s",
-            "steer_90deg_step_s", "steer_90deg_measured_s", "steer_90deg_requirement_s", "verdict", "comparison",
-            "per_case", "worst_condition", "filter", "gain_threshold_mps2", "params", "elapsed_s")
-    return {k: s[k] for k in keys}
+    return LatencySummary(**{f.name: getattr(s, f.name) for f in fields(LatencySummary)})

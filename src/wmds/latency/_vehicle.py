@@ -14,7 +14,6 @@ import math
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import expm
 
 from wmds._errors import ParameterError
 from wmds.scenario import SingleTrackParams
@@ -35,10 +34,12 @@ def relaxed_steering_step(
 ) -> dict[str, NDArray[np.float64]]:
     """Linear single-track car with relaxed axle forces after a steering-wheel step.
 
-    State (beta, r, F_yf, F_yr): m v (beta' + r) = F_yf + F_yr, J r' = l_f F_yf - l_r F_yr,
+    State (beta, r, F_yf, F_yr) of ``SingleTrackParams.state_matrices`` with the relaxation
+    length: m v (beta' + r) = F_yf + F_yr, J r' = l_f F_yf - l_r F_yr,
     sigma F_y' = v (c alpha - F_y) with alpha_f = delta - beta - l_f r / v,
-    alpha_r = -beta + l_r r / v; exact zero-order-hold discretisation. Steady state as the
-    unrelaxed model: r / delta = v / (l + K v^2).
+    alpha_r = -beta + l_r r / v; exact zero-order-hold discretisation
+    (``SingleTrackParams.response``). Steady state as the unrelaxed model:
+    r / delta = v / (l + K v^2).
 
     Returns
     -------
@@ -46,8 +47,6 @@ def relaxed_steering_step(
         ``a_x_mps2`` (-beta a_y, as ``steering_step``), ``a_y_mps2`` ((F_yf + F_yr) / m),
         ``yaw_rate_radps``, ``psi_rad`` (trapezoidal integral of r).
     """
-    from wmds.scenario._kernels import lti_zoh
-
     p = params or SingleTrackParams()
     v = float(speed_mps)
     sig = float(relaxation_length_m)
@@ -55,22 +54,9 @@ def relaxed_steering_step(
         raise ParameterError("relaxed_steering_step: speed and relaxation length must be positive")
     t = np.asarray(t_s, float)
     dt = float(t[1] - t[0])
-    m, J, lf, lr, cf, cr = p.mass_kg, p.yaw_inertia_kgm2, p.l_f_m, p.l_r_m, p.c_f_npr, p.c_r_npr
-    k = v / sig
-    A = np.array([
-        [0.0, -1.0, 1.0 / (m * v), 1.0 / (m * v)],
-        [0.0, 0.0, lf / J, -lr / J],
-        [-k * cf, -k * cf * lf / v, -k, 0.0],
-        [-k * cr, k * cr * lr / v, 0.0, -k],
-    ])
-    B = np.array([0.0, 0.0, k * cf, 0.0])
-    M = np.zeros((5, 5))
-    M[:4, :4] = A * dt
-    M[:4, 4] = B * dt
-    E = expm(M)
     delta = np.where(t >= t_step_s - 1e-9 * dt, steering_wheel_angle_rad / p.steering_ratio, 0.0)
-    x = lti_zoh(E[:4, :4].copy(), E[:4, 4].copy(), delta, np.zeros(4))
+    x = p.response(v, dt, delta, relaxation_length_m=sig)
     beta, r = x[:, 0], x[:, 1]
-    a_y = (x[:, 2] + x[:, 3]) / m
+    a_y = (x[:, 2] + x[:, 3]) / p.mass_kg
     psi = np.concatenate([[0.0], np.cumsum(0.5 * (r[1:] + r[:-1]) * dt)])
     return {"a_x_mps2": -beta * a_y, "a_y_mps2": a_y, "yaw_rate_radps": r, "psi_rad": psi}

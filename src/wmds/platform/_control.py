@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from wmds._errors import ParameterError
+from wmds._geometry import contact_point_velocity, load_balance_matrix
 from wmds.design import G
 
 
@@ -51,8 +52,7 @@ def quasi_static_wheel_loads(
     if w.shape != (3, 2):
         raise ParameterError("wheel_positions_m must have shape (3, 2)")
     ax, ay = np.broadcast_arrays(np.asarray(a_x_mps2, float), np.asarray(a_y_mps2, float))
-    a_mat = np.vstack([np.ones(3), w[:, 0], w[:, 1]])
-    inv = np.linalg.inv(a_mat)  # 3x3, columns map (m g, -m a_x h, -m a_y h) to loads
+    inv = np.linalg.inv(load_balance_matrix(w))  # 3x3, columns map (m g, -m a_x h, -m a_y h) to loads
     rhs = np.stack([np.full(ax.shape, mass_kg * g), -mass_kg * ax * cog_height_m,
                     -mass_kg * ay * cog_height_m], axis=-1)
     return rhs @ inv.T
@@ -135,7 +135,8 @@ def wheel_velocities(wheel_positions_m: ArrayLike, v_x_mps: ArrayLike, v_y_mps: 
     """Velocities of the wheel contact points in P, v_i = v + omega x r_i, shape (..., 3, 2), m/s."""
     w = np.asarray(wheel_positions_m, dtype=float)
     vx, vy, r = np.broadcast_arrays(*(np.asarray(v, float) for v in (v_x_mps, v_y_mps, yaw_rate_radps)))
-    return np.stack([vx[..., None] - r[..., None] * w[:, 1], vy[..., None] + r[..., None] * w[:, 0]], axis=-1)
+    cx, cy = contact_point_velocity(vx[..., None], vy[..., None], r[..., None], w[:, 0], w[:, 1])
+    return np.stack([cx, cy], axis=-1)
 
 
 def kinematic_steering(

@@ -1,13 +1,15 @@
 """Planar platform dynamics in closed loop with the motion controller (04-platform.md).
 
-:func:`simulate_platform` runs the whole chain at a fixed step (1 kHz by default): the motion
-controller turns the MCA reference into a demanded acceleration, distributes it over the wheels,
-steers them and commands the drive torques; the wheel units (steering drive, drive with torque
-lag and envelope, wheel spin), the transient Magic Formula tyres and the planar rigid body
-answer. The step itself is the numba kernel ``_kernels.platform_step``; this module packs the
-parameters (:func:`pack_parameters`), builds the reference, and wraps the output as named
-channels (:class:`PlatformResult`). :func:`reference_step` is a plain-Python version of the step
-for the tests. See docs/platform-dynamics.md for the equations.
+:class:`PlatformModel` (a stepped model, contract of ``wmds._model``) runs the whole chain at a
+fixed step (1 kHz by default): the motion controller turns the MCA reference into a demanded
+acceleration, distributes it over the wheels, steers them and commands the drive torques; the
+wheel units (steering drive :class:`SteeringDrive`, wheel drive :class:`WheelDrive` with torque lag
+and envelope, wheel spin), the transient Magic Formula tyres and the planar rigid body answer. The
+step itself is the numba kernel ``_kernels.platform_step``; this module packs its parameters,
+builds the reference rows (:func:`build_reference`), and wraps the output as named channels
+(:class:`PlatformResult`). :func:`simulate_platform` is the one-call shortcut; :func:`reference_step`
+is a plain-Python version of the step for the tests. See docs/platform-dynamics.md for the
+equations.
 """
 
 from __future__ import annotations
@@ -19,10 +21,12 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from wmds._errors import DesignError, ParameterError
+from wmds._errors import ParameterError
+from wmds._geometry import load_balance_matrix
+from wmds._model import ModelState, run_times, step_time
 from wmds._signals import Signals
+from wmds._validate import signal
 from wmds.design import G, Design
-from wmds.platform import _kernels as K
 from wmds.platform._control import (
     blend_steering_line,
     distribute_forces,
@@ -31,16 +35,32 @@ from wmds.platform._control import (
     wheel_frame_forces,
     wheel_velocities,
 )
-from wmds.tyre import MagicFormula
-from wmds.tyre._kernels import relaxed_slip_step
-
-EMRAX228_ROTOR_INERTIA_KGM2 = 0.0421
-"""Rotor inertia of the EMRAX 228 (manufacturer's datasheet, 421 kg cm^2; not in the theses)."""
+from wmds.platform._drives import SteeringDrive, WheelDrive
+from wmds.platform._kernels import (
+    CHANNELS,
+    DRIVE,
+    OUT,
+    PAR,
+    REF,
+    STATE,
+    STEER,
+    WHEEL,
+    WHEEL_OUT,
+    distributed_force,
+    platform_run,
+    qs_loads,
+    steering_torque,
+)
+from wmds.tyre import MagicFormula, VerticalCharacteristic, mf52_all, mf52_eval, relaxed_slip_step
 
 
 @dataclass(frozen=True)
 class PlatformParams:
     """Parameters of the closed loop that the design does not hold; all **[chosen]**.
+
+    The drives' own parameters (steering drive tuning, wheel inertia, torque lag) are in the
+    design (``wheel_unit.steering``, ``wheel_unit.drive``; :class:`SteeringDrive`,
+    :class:`WheelDrive`).
 
     Attributes
     ----------
@@ -49,17 +69,6 @@ class PlatformParams:
         + k_p (p_ref - p) [chosen 4 1/s, 4 1/s^2: critically damped, 2 rad/s].
     k_r_1ps, k_psi_1ps2 : float
         Yaw-rate and yaw feedback [chosen 8 1/s, 16 1/s^2: critically damped, 4 rad/s].
-    wheel_inertia_kgm2 : float or None, kg m^2
-        Rotational inertia reduced to the wheel: motor rotor times gear_ratio^2 plus wheel,
-        rim and gearbox [chosen None: 0.0421 i^2 + 0.15, i.e. 1.2 kg m^2 for MORPHEUS].
-    steer_time_fraction : float
-        The steering torque limit is J_s acc_max with acc_max = 4 (pi/2) / (f T_90)^2, i.e. the
-        time-optimal 90 deg step takes f T_90 [chosen 1.05]; the rate limit is 1.25 sqrt(acc_max
-        pi/2) and the loop gains are kp = 12/T_90, kv = 50/T_90 (rate loop discretised exactly,
-        (1 - exp(-kv dt))/dt, so it does not depend on the step); the position loop
-        decelerates at 0.8 acc_max. Together a 90 deg step settles (within 2 %) in about T_90.
-    steer_rate_max_radps : float or None, rad/s
-        Override of the rate limit.
     v_blend_mps : float, m/s
         Below this contact-point speed the wheel is steered towards its share of the
         feed-forward demand (MCA command and washout, without the feedback terms) instead of its
@@ -120,9 +129,6 @@ class PlatformParams:
     k_p_1ps2: float = 4.0
     k_r_1ps: float = 8.0
     k_psi_1ps2: float = 16.0
-    wheel_inertia_kgm2: float | None = None
-    steer_time_fraction: float = 1.05
-    steer_rate_max_radps: float | None = None
     v_blend_mps: float = 0.1
     f_blend_n: float = 100.0
     steer_full_rate_accel_mps2: float = 1.0
@@ -148,7 +154,7 @@ class PlatformParams:
                 raise ParameterError(f"PlatformParams.{name} must be finite and >= 0, got {value!r}")
         if self.steer_reference_weight > 1.0:
             raise ParameterError("PlatformParams.steer_reference_weight must be within 0 ... 1")
-        for name in ("steer_time_fraction", "v_blend_mps", "f_blend_n", "kappa_max", "alpha_max_rad",
+        for name in ("v_blend_mps", "f_blend_n", "kappa_max", "alpha_max_rad",
                      "sigma_min_m", "v_roll_smooth_mps", "bore_rate0_radps", "bore_v_fade_mps"):
             if getattr(self, name) <= 0.0:
                 raise ParameterError(f"PlatformParams.{name} must be positive")
@@ -156,219 +162,34 @@ class PlatformParams:
             raise ParameterError("PlatformParams.alpha_max_rad must be below pi/2")
 
 
-def pack_parameters(design: Design, tyre: MagicFormula, params: PlatformParams, dt: float) -> NDArray[np.float64]:
-    """Flat parameter array of the kernel (index map ``_kernels.PAR``)."""
-    pl = design.platform
-    wu = design.wheel_unit
-    w = pl.wheel_positions_m()
-    par = np.zeros(K.N_PAR)
-    P = K.PAR
-    par[P["mass"]] = pl.mass_kg
-    par[P["yaw_inertia"]] = pl.inertia_yaw_kgm2
-    par[P["cog_height"]] = pl.cog_height_m
-    par[P["g"]] = G
-    rad = np.hypot(w[:, 0], w[:, 1])
-    tang = np.column_stack([-w[:, 1], w[:, 0]]) / rad[:, None]
-    par[P["w1x"]:P["w1x"] + 6] = w.ravel()
-    par[P["t1x"]:P["t1x"] + 6] = tang.ravel()
-    par[P["radius_sum"]] = rad.sum()
-    par[P["inv00"]:P["inv00"] + 9] = np.linalg.inv(np.vstack([np.ones(3), w[:, 0], w[:, 1]])).ravel()
-    # steering drive
-    t90 = wu.steering.step_90deg_time_s
-    acc = 4.0 * (math.pi / 2) / (params.steer_time_fraction * t90) ** 2
-    par[P["steer_inertia"]] = wu.steering.inertia_kgm2
-    par[P["steer_kp"]] = 12.0 / t90
-    kv = 50.0 / t90
-    par[P["steer_kv"]] = -math.expm1(-kv * dt) / dt  # rate loop discretised exactly: dt-independent
-    par[P["steer_rate_max"]] = (params.steer_rate_max_radps if params.steer_rate_max_radps is not None
-                                else 1.25 * math.sqrt(acc * math.pi / 2))
-    par[P["steer_acc_max"]] = acc
-    par[P["steer_dec_frac"]] = 0.8
-    # drive
-    dr = wu.drive
-    par[P["wheel_inertia"]] = wheel_inertia_kgm2(design, params)
-    par[P["torque_lag"]] = dr.torque_lag_s
-    par[P["wheel_torque_max"]] = min(dr.motor_peak_torque_nm * dr.gear_ratio, dr.gearbox_short_torque_nm)
-    par[P["power_max"]] = min(dr.motor_peak_power_w, accumulator_wheel_power_limit_w(design))
-    # controller
-    par[P["k_v"]] = params.k_v_1ps
-    par[P["k_p"]] = params.k_p_1ps2
-    par[P["k_r"]] = params.k_r_1ps
-    par[P["k_psi"]] = params.k_psi_1ps2
-    par[P["v_blend"]] = params.v_blend_mps
-    par[P["f_blend"]] = params.f_blend_n
-    par[P["carcass_damping_time"]] = params.carcass_damping_time_s
-    par[P["kappa_max"]] = params.kappa_max
-    par[P["tan_alpha_max"]] = math.tan(params.alpha_max_rad)
-    par[P["sigma_min"]] = params.sigma_min_m
-    par[P["mu_peak"]] = wu.tyre.peak_friction
-    par[P["v_roll_smooth"]] = params.v_roll_smooth_mps
-    par[P["slip_ff_iterations"]] = params.slip_ff_iterations
-    par[P["slip_ff_alpha_max"]] = params.slip_ff_alpha_max_rad
-    hx, hy, _ = design.cockpit.head_position_m
-    par[P["head_x"]] = hx
-    par[P["head_y"]] = hy
-    rb = params.bore_radius_m
-    if rb is None:
-        fz0 = pl.mass_kg * G / 3.0 / wu.tyre.wheels_per_unit
-        cz = wu.tyre.vertical_stiffness_datasheet_npm or wu.tyre.linearised_stiffness_npm(fz0)
-        length = 2.0 * math.sqrt(2.0 * wu.tyre.radius_m * fz0 / cz)
-        rb = math.sqrt(length * wu.tyre.width_m / math.pi)
-    par[P["bore_radius"]] = rb
-    par[P["bore_rate0"]] = params.bore_rate0_radps
-    par[P["bore_v_fade"]] = params.bore_v_fade_mps
-    par[P["aligning_on"]] = 1.0 if params.aligning_moment else 0.0
-    par[P["steer_reference_weight"]] = params.steer_reference_weight
-    par[P["wheels_per_unit"]] = wu.tyre.wheels_per_unit
-    par[P["resist_k0"]] = design.powertrain.resistance_k0_mps2
-    par[P["resist_k1"]] = design.powertrain.resistance_k1_per_s
-    par[P["drive_on"]] = 0.0 if params.coast else 1.0
-    par[P["steer_full_rate_force"]] = pl.mass_kg * params.steer_full_rate_accel_mps2 / 3.0
-    return par
+REFERENCE_INPUTS = ("a_cmd_x_mps2", "a_cmd_y_mps2", "a_washout_x_mps2", "a_washout_y_mps2", "psi_rad",
+                    "v_x_mps", "v_y_mps", "x_m", "y_m")
+"""Input channels of the platform (an MCA result's): ``a_cmd_*`` (P, required), the rest optional."""
+
+INITIAL_KEYS = ("x_m", "y_m", "psi_rad", "v_x_mps", "v_y_mps", "yaw_rate_radps")
+"""Keys of ``initial`` in :func:`simulate_platform`: pose and velocity (E), yaw rate."""
 
 
-def accumulator_wheel_power_limit_w(design: Design) -> float:
-    """Mechanical power one drive may take from the accumulator, W.
+@dataclass(frozen=True, eq=False)
+class PlatformState(ModelState):
+    """State of :class:`PlatformModel`: body pose and velocity (E) ``x_m, y_m, psi_rad, v_x_mps,
+    v_y_mps, yaw_rate_radps``, last acceleration (P) ``a_x_mps2, a_y_mps2, yaw_acc_radps2``, the
+    reference's last sample ``ref_*``, and per wheel (one value each) ``delta_rad,
+    delta_rate_radps, omega_radps, torque_nm``, the contact-patch deflections ``u_m, v_m``, the
+    tyre's ``sigma_x_m, sigma_y_m, re_m, kya_npr, mux``, ``resist_nm`` and ``delta_kin_rad``."""
 
-    eta (P_acc,max - P_aux) / 3 with the design's ``powertrain.limit_efficiency`` eta and
-    ``auxiliary_power_w``; ``inf`` (no cap) with ``powertrain.accumulator_model = "ideal"``,
-    which has no limits. Only the **drives** are capped: the steering drives and the hexapod
-    are not reserved a share although their peaks are not small (steering transients reach
-    26-32 kW on MORPHEUS and 100-150 kW on the full-scale concept, more than the drives' peaks
-    in urban driving, docs/powertrain.md). Whether the sum of all consumers was deliverable is
-    checked afterwards by the accumulator model of ``wmds.powertrain.evaluate_energy``
-    (``accumulator_limited_s``, ``unserved_kwh``).
-
-    Raises
-    ------
-    DesignError
-        If the auxiliaries take the accumulator's whole power (nothing is left to drive).
-    """
-    pt = design.powertrain
-    if pt.accumulator_model == "ideal":
-        return math.inf
-    p_acc, p_aux = design.accumulator.max_power_w, pt.auxiliary_power_w
-    if p_aux >= p_acc:
-        raise DesignError(f"powertrain.auxiliary_power_w = {p_aux:g} W is not below the accumulator's "
-                          f"max_power_w = {p_acc:g} W: no power is left for the drives; lower the "
-                          "auxiliary power or raise accumulator.max_power_w")
-    return pt.limit_efficiency * (p_acc - p_aux) / 3.0
-
-
-def wheel_inertia_kgm2(design: Design, params: PlatformParams | None = None) -> float:
-    """Rotational inertia reduced to one wheel, kg m^2: ``params.wheel_inertia_kgm2`` if given,
-    else the EMRAX 228 rotor times gear_ratio^2 plus 0.15 kg m^2 for wheel, rim and gearbox
-    [chosen; 1.2 kg m^2 for MORPHEUS]. The platform, the energy model and the identification
-    use this one value (the platform records it as ``summary["wheel_inertia_kgm2"]``)."""
-    jw = None if params is None else params.wheel_inertia_kgm2
-    if jw is None:
-        jw = EMRAX228_ROTOR_INERTIA_KGM2 * design.wheel_unit.drive.gear_ratio ** 2 + 0.15
-    return float(jw)
-
-
-def initial_state(par: NDArray[np.float64], tp: NDArray[np.float64], *, x_m: float = 0.0, y_m: float = 0.0,
-                  psi_rad: float = 0.0, v_x_mps: float = 0.0, v_y_mps: float = 0.0, yaw_rate_radps: float = 0.0,
-                  steering_rad: ArrayLike = 0.0) -> NDArray[np.float64]:
-    """State array (index map ``_kernels.ST``/``W``): given pose and velocity (E), wheels rolling
-    freely at the initial contact-point speeds, steering angles (and
-    kinematic steering targets) as given, no tyre deflection."""
-    from wmds.tyre._kernels import mf52_all
-
-    st = np.zeros(K.N_ST)
-    st[K.ST["x"]], st[K.ST["y"]], st[K.ST["psi"]] = x_m, y_m, psi_rad
-    st[K.ST["vx"]], st[K.ST["vy"]], st[K.ST["r"]] = v_x_mps, v_y_mps, yaw_rate_radps
-    delta = np.broadcast_to(np.asarray(steering_rad, float), (3,))
-    c, s = math.cos(psi_rad), math.sin(psi_rad)
-    vpx, vpy = c * v_x_mps + s * v_y_mps, -s * v_x_mps + c * v_y_mps
-    for i in range(3):
-        b = K.WHEEL0 + K.WSTRIDE * i
-        fz = K.qs_loads(par, 0.0, 0.0, i)
-        nw = par[K.PAR["wheels_per_unit"]]
-        res = mf52_all(tp, fz / nw, 0.0, 0.0, 0.0, 0.0)
-        wx, wy = par[K.PAR["w1x"] + 2 * i], par[K.PAR["w1y"] + 2 * i]
-        cvx, cvy = vpx - yaw_rate_radps * wy, vpy + yaw_rate_radps * wx
-        st[b + K.W["delta"]] = delta[i]
-        st[b + K.W["delta_kin"]] = delta[i]
-        st[b + K.W["omega"]] = (math.cos(delta[i]) * cvx + math.sin(delta[i]) * cvy) / res[9]
-        st[b + K.W["sigx"]], st[b + K.W["sigy"]] = res[7], res[8]
-        st[b + K.W["re"]], st[b + K.W["kya"]], st[b + K.W["mux"]] = res[9], nw * res[6], res[10]
-    return st
-
-
-def build_reference(t_s: ArrayLike, reference: Mapping[str, ArrayLike], *, x0: float = 0.0, y0: float = 0.0,
-                    psi0: float = 0.0, vx0: float = 0.0, vy0: float = 0.0,
-                    r0: float = 0.0) -> tuple[NDArray[np.float64], float]:
-    """Kernel reference rows (n, N_REF) from MCA-style channels; returns ``(ref, dt)``.
-
-    ``reference`` holds ``a_cmd_x_mps2``, ``a_cmd_y_mps2`` (platform frame P of the reference,
-    required) and optionally ``a_washout_x_mps2``, ``a_washout_y_mps2`` (E), ``psi_rad``,
-    ``v_x_mps``, ``v_y_mps``, ``x_m``, ``y_m`` (E) — the channels of ``ideal_mca``'s result.
-    Row k (step from t_{k-1} to t_k): feed-forward a_ff = R(psi_ref,k-1) a_cmd,k + a_wo,k, the
-    reference state at t_{k-1} (x0, ... before the first sample), yaw rate and yaw acceleration
-    of the reference by backward differences. Missing velocities/positions are integrated from
-    a_ff like the MCA does (semi-implicit Euler).
-    """
-    t = np.asarray(t_s, float)
-    n = t.size
-    if t.ndim != 1 or n < 2:
-        raise ParameterError("t_s must be a 1-D array of at least two samples")
-    dt = float(t[1] - t[0])
-    if not dt > 0 or np.ptp(np.diff(t)) > 1e-6 * dt:
-        raise ParameterError("t_s must increase uniformly; resample the reference first")
-
-    def chan(name, default=None):
-        try:
-            a = reference[name]
-        except KeyError:
-            return None if default is None else np.full(n, float(default))
-        a = np.asarray(a, float)
-        if a.shape != (n,):
-            raise ParameterError(f"reference {name!r} must have the shape of t_s ({n},), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ParameterError(f"reference {name!r} contains NaN or inf")
-        return a
-
-    ax, ay = chan("a_cmd_x_mps2"), chan("a_cmd_y_mps2")
-    if ax is None or ay is None:
-        raise ParameterError("reference needs a_cmd_x_mps2 and a_cmd_y_mps2 (platform frame, m/s^2)")
-    wox, woy = chan("a_washout_x_mps2", 0.0), chan("a_washout_y_mps2", 0.0)
-    psi = chan("psi_rad", psi0)
-    psi_prev = np.concatenate([[psi0], psi[:-1]])
-    r = np.diff(np.concatenate([[psi0], psi])) / dt
-    rdot = np.diff(np.concatenate([[r0], r])) / dt
-    c, s = np.cos(psi_prev), np.sin(psi_prev)
-    affx = c * ax - s * ay + wox
-    affy = s * ax + c * ay + woy
-    vx, vy = chan("v_x_mps"), chan("v_y_mps")
-    if vx is None or vy is None:
-        vx = vx0 + np.cumsum(affx) * dt
-        vy = vy0 + np.cumsum(affy) * dt
-    px, py = chan("x_m"), chan("y_m")
-    if px is None or py is None:
-        px = x0 + np.cumsum(vx) * dt
-        py = y0 + np.cumsum(vy) * dt
-    ref = np.empty((n, K.N_REF))
-    R = K.REF
-    ref[:, R["a_ff_x"]], ref[:, R["a_ff_y"]] = affx, affy
-    ref[:, R["v_x"]] = np.concatenate([[vx0], vx[:-1]])
-    ref[:, R["v_y"]] = np.concatenate([[vy0], vy[:-1]])
-    ref[:, R["x"]] = np.concatenate([[x0], px[:-1]])
-    ref[:, R["y"]] = np.concatenate([[y0], py[:-1]])
-    ref[:, R["psi"]] = psi_prev
-    ref[:, R["r"]] = r
-    ref[:, R["rdot"]] = rdot
-    return ref, dt
+    LAYOUT = STATE
 
 
 @dataclass(frozen=True, eq=False)
 class PlatformResult(Signals):
-    """Output of :func:`simulate_platform`: named channels over time and a summary.
+    """Output of :meth:`PlatformModel.simulate` / :func:`simulate_platform`: named channels and a summary.
 
     Attributes
     ----------
     t_s : ndarray, s
     channels : dict of str to ndarray
-        ``_kernels.CHANNELS``: pose ``x_m, y_m, psi_rad``, velocity ``v_x_mps, v_y_mps`` and
+        :data:`PLATFORM_CHANNELS`: pose ``x_m, y_m, psi_rad``, velocity ``v_x_mps, v_y_mps`` and
         acceleration ``a_e_x_mps2, a_e_y_mps2`` in E; velocity ``v_p_x_mps, v_p_y_mps`` and
         acceleration ``a_x_mps2, a_y_mps2`` in P; ``yaw_rate_radps, yaw_acc_radps2``; the
         specific force at the driver's head in P ``f_head_x_mps2, f_head_y_mps2`` (without
@@ -385,11 +206,281 @@ class PlatformResult(Signals):
         (:func:`accumulator_wheel_power_limit_w`).
     summary : dict
         ``steps``, ``dt_s``, ``beyond_friction_steps``, ``lift_off_steps``, ``max_mu_use``,
-        ``max_position_error_m``, ``wheel_inertia_kgm2`` (the inertia used, :func:`wheel_inertia_kgm2`).
+        ``max_position_error_m``, ``wheel_inertia_kgm2`` (the drive's, :class:`WheelDrive`).
+    state : PlatformState
+        The state after the last step (resuming from it equals one pass).
     """
 
     summary: dict
-    state: NDArray[np.float64] = field(repr=False)
+    state: PlatformState | None = field(default=None, repr=False)
+
+
+@dataclass(frozen=True)
+class PlatformModel:
+    """The platform with its wheel units, tyres and motion controller as a stepped model.
+
+    Attributes
+    ----------
+    design : Design
+    tyre : MagicFormula
+    params : PlatformParams
+        The [chosen] controller and model parameters.
+    steering : SteeringDrive
+    drive : WheelDrive
+    """
+
+    design: Design
+    tyre: MagicFormula
+    params: PlatformParams
+    steering: SteeringDrive
+    drive: WheelDrive
+
+    @classmethod
+    def from_design(cls, design: Design, *, tyre: MagicFormula | None = None,
+                    params: PlatformParams | None = None) -> PlatformModel:
+        """The design's platform. ``tyre`` defaults to ``MagicFormula.for_tyre(design.wheel_unit.tyre)``
+        (the MORPHEUS solid-tyre estimate adapted to the design's radius, friction and stiffness,
+        [chosen]); ``params`` to ``PlatformParams()``.
+
+        Raises
+        ------
+        DesignError
+            If the design leaves the drives no power (:func:`accumulator_wheel_power_limit_w`).
+        """
+        return cls(design, tyre or MagicFormula.for_tyre(design.wheel_unit.tyre), params or PlatformParams(),
+                   SteeringDrive.from_design(design), WheelDrive.from_design(design))
+
+    # ------------------------------------------------------------------ arrays
+    def parameter_array(self, dt_s: float) -> NDArray[np.float64]:
+        """The kernel's parameters at the step ``dt_s`` (layout ``_kernels.PAR``)."""
+        d, p = self.design, self.params
+        pl, wu = d.platform, d.wheel_unit
+        w = pl.wheel_positions_m()
+        rad = np.hypot(w[:, 0], w[:, 1])
+        hx, hy, _ = d.cockpit.head_position_m
+        return PAR.pack(
+            mass_kg=pl.mass_kg, yaw_inertia_kgm2=pl.inertia_yaw_kgm2, cog_height_m=pl.cog_height_m, g_mps2=G,
+            wheel_x_m=w[:, 0], wheel_y_m=w[:, 1], tangent_x=-w[:, 1] / rad, tangent_y=w[:, 0] / rad,
+            radius_sum_m=rad.sum(), load_inverse=np.linalg.inv(load_balance_matrix(w)).ravel(),
+            steering=self.steering.parameter_array(dt_s), drive=self.drive.parameter_array(),
+            k_v_1ps=p.k_v_1ps, k_p_1ps2=p.k_p_1ps2, k_r_1ps=p.k_r_1ps, k_psi_1ps2=p.k_psi_1ps2,
+            v_blend_mps=p.v_blend_mps, f_blend_n=p.f_blend_n, carcass_damping_time_s=p.carcass_damping_time_s,
+            kappa_max=p.kappa_max, tan_alpha_max=math.tan(p.alpha_max_rad), sigma_min_m=p.sigma_min_m,
+            mu_peak=wu.tyre.peak_friction, v_roll_smooth_mps=p.v_roll_smooth_mps,
+            slip_ff_iterations=p.slip_ff_iterations, slip_ff_alpha_max_rad=p.slip_ff_alpha_max_rad,
+            head_x_m=hx, head_y_m=hy, bore_radius_m=self.bore_radius_m, bore_rate0_radps=p.bore_rate0_radps,
+            bore_v_fade_mps=p.bore_v_fade_mps, aligning_on=1.0 if p.aligning_moment else 0.0,
+            steer_reference_weight=p.steer_reference_weight, wheels_per_unit=wu.tyre.wheels_per_unit,
+            resist_k0_mps2=d.powertrain.resistance_k0_mps2, resist_k1_per_s=d.powertrain.resistance_k1_per_s,
+            drive_on=0.0 if p.coast else 1.0, steer_full_rate_force_n=pl.mass_kg * p.steer_full_rate_accel_mps2 / 3.0,
+        )
+
+    def tyre_array(self) -> NDArray[np.float64]:
+        """The Magic Formula parameter array of the tyre."""
+        return np.ascontiguousarray(self.tyre.as_array())
+
+    @property
+    def bore_radius_m(self) -> float:
+        """Effective contact-patch radius of the bore torque, m: ``params.bore_radius_m``, or
+        sqrt(A/pi) with A = width x 2 sqrt(2 R0 F_z,static / c_z) [chosen]."""
+        if self.params.bore_radius_m is not None:
+            return float(self.params.bore_radius_m)
+        pl, tyre = self.design.platform, self.design.wheel_unit.tyre
+        fz0 = pl.mass_kg * G / 3.0 / tyre.wheels_per_unit
+        cz = tyre.vertical_stiffness_datasheet_npm or VerticalCharacteristic.of(tyre).stiffness_npm(fz0)
+        length = 2.0 * math.sqrt(2.0 * tyre.radius_m * fz0 / cz)
+        return math.sqrt(length * tyre.width_m / math.pi)
+
+    # ------------------------------------------------------------------ the contract
+    def start(self, dt_s: float, reference: Mapping[str, ArrayLike], initial: Mapping[str, float] | None = None,
+              steering_rad: ArrayLike | None = None) -> PlatformState:
+        """:meth:`initial_state` at ``initial`` (pose and velocity, :data:`INITIAL_KEYS`) with the wheels
+        along their share of the reference's first feed-forward demand (unless ``steering_rad``)."""
+        ini = {k: float(v) for k, v in (initial or {}).items()}
+        unknown = set(ini) - set(INITIAL_KEYS)
+        if unknown:
+            raise ParameterError(f"initial: unknown keys {sorted(unknown)}; allowed: {', '.join(INITIAL_KEYS)}")
+        if "a_cmd_x_mps2" not in reference or "a_cmd_y_mps2" not in reference:
+            raise ParameterError("reference needs a_cmd_x_mps2 and a_cmd_y_mps2 (platform frame, m/s^2)")
+        head = {k: np.atleast_1d(np.asarray(reference[k], float))[:1] for k in REFERENCE_INPUTS if k in reference}
+        first, _ = build_reference(np.zeros(1), dt_s, head, {k: ini.get(k[4:], 0.0) for k in _MEMORY})
+        row = first[0]
+        psi0 = ini.get("psi_rad", 0.0)
+        c0, s0 = math.cos(psi0), math.sin(psi0)
+        demand = (c0 * row[REF.a_ff_x_mps2] + s0 * row[REF.a_ff_y_mps2],
+                  -s0 * row[REF.a_ff_x_mps2] + c0 * row[REF.a_ff_y_mps2])
+        return self.initial_state(**ini, steering_rad=steering_rad, demand_mps2=demand,
+                                  yaw_acc_demand_radps2=row[REF.yaw_acc_radps2])
+
+    def initial_state(self, *, x_m: float = 0.0, y_m: float = 0.0, psi_rad: float = 0.0, v_x_mps: float = 0.0,
+                      v_y_mps: float = 0.0, yaw_rate_radps: float = 0.0, steering_rad: ArrayLike | None = None,
+                      demand_mps2: tuple[float, float] = (0.0, 0.0), yaw_acc_demand_radps2: float = 0.0) -> PlatformState:
+        """Given pose and velocity (E), wheels rolling freely at their contact-point speeds, no tyre
+        deflection, the reference starting where the platform is.
+
+        ``steering_rad`` (one angle or three): the wheels' headings (and kinematic targets). Default:
+        each wheel along its contact-point velocity, or at rest along its share of the demand
+        ``demand_mps2`` (P) and ``yaw_acc_demand_radps2`` (zero demand: heading 0).
+        """
+        par = self.parameter_array(1e-3)
+        tp = self.tyre_array()
+        vals = STATE.empty()
+        for name, v in (("x_m", x_m), ("y_m", y_m), ("psi_rad", psi_rad), ("v_x_mps", v_x_mps),
+                        ("v_y_mps", v_y_mps), ("yaw_rate_radps", yaw_rate_radps)):
+            vals[getattr(STATE, name)] = float(v)
+            if name != "yaw_rate_radps":
+                vals[getattr(STATE, "ref_" + name)] = float(v)
+        vals[STATE.ref_yaw_rate_radps] = float(yaw_rate_radps)
+        c, s = math.cos(psi_rad), math.sin(psi_rad)
+        vpx, vpy = c * v_x_mps + s * v_y_mps, -s * v_x_mps + c * v_y_mps
+        if steering_rad is None:
+            delta = np.empty(3)
+            for i in range(3):
+                wx, wy = par[PAR.wheel_x_m + i], par[PAR.wheel_y_m + i]
+                cvx, cvy = vpx - yaw_rate_radps * wy, vpy + yaw_rate_radps * wx
+                if math.hypot(cvx, cvy) > 0.0:
+                    delta[i] = math.atan2(cvy, cvx)
+                else:
+                    fx, fy, _ = distributed_force(par, demand_mps2[0], demand_mps2[1], yaw_acc_demand_radps2, i)
+                    delta[i] = math.atan2(fy, fx) if (fx or fy) else 0.0
+        else:
+            delta = np.broadcast_to(np.asarray(steering_rad, float), (3,))
+        nw = par[PAR.wheels_per_unit]
+        for i in range(3):
+            w = STATE.wheels + WHEEL.size * i
+            fz = qs_loads(par, 0.0, 0.0, i)
+            res = mf52_all(tp, fz / nw, 0.0, 0.0, 0.0, 0.0)
+            wx, wy = par[PAR.wheel_x_m + i], par[PAR.wheel_y_m + i]
+            cvx, cvy = vpx - yaw_rate_radps * wy, vpy + yaw_rate_radps * wx
+            vals[w + WHEEL.delta_rad] = delta[i]
+            vals[w + WHEEL.delta_kin_rad] = delta[i]
+            vals[w + WHEEL.omega_radps] = (math.cos(delta[i]) * cvx + math.sin(delta[i]) * cvy) / res[9]
+            vals[w + WHEEL.sigma_x_m], vals[w + WHEEL.sigma_y_m] = res[7], res[8]
+            vals[w + WHEEL.re_m], vals[w + WHEEL.kya_npr], vals[w + WHEEL.mux] = res[9], nw * res[6], res[10]
+        if not np.all(np.isfinite(vals)):
+            raise ParameterError("initial_state: pose, velocity and steering angles must be finite")
+        return PlatformState(vals)
+
+    def step(self, state: PlatformState, inputs: Mapping[str, ArrayLike], dt_s: float) -> PlatformResult:
+        """One step of ``dt_s`` after ``state`` with one reference sample (``inputs``: scalars)."""
+        one = {k: np.asarray(inputs[k], float).reshape(1) for k in REFERENCE_INPUTS if k in inputs}
+        return self.simulate(step_time(state, dt_s), one, state, dt_s=dt_s)
+
+    def simulate(self, t_s: ArrayLike, inputs: Mapping[str, ArrayLike], state: PlatformState | None = None, *,
+                 record_every: int = 1, dt_s: float | None = None) -> PlatformResult:
+        """Follow the MCA reference ``inputs`` (:data:`REFERENCE_INPUTS`; an MCA result will do) at the
+        step of ``t_s``: one step per sample, ending at ``t_s[k]``.
+
+        Parameters
+        ----------
+        t_s : ndarray, s
+        inputs : mapping of str to ndarray
+            ``a_cmd_x_mps2, a_cmd_y_mps2`` (P of the reference, required), optional
+            ``a_washout_x_mps2, a_washout_y_mps2, v_x_mps, v_y_mps, x_m, y_m`` (E) and ``psi_rad``;
+            see :func:`build_reference`.
+        state : PlatformState, optional
+            Default: :meth:`initial_state` at rest at the origin, the wheels along their share of the
+            first demand.
+        record_every : int
+            Keep every n-th step (counted from the initial state, so chunks keep the same rows).
+
+        Returns
+        -------
+        PlatformResult
+        """
+        record_every = int(record_every)
+        if record_every < 1:
+            raise ParameterError("record_every must be >= 1")
+        t, dt = run_times(t_s, state, dt_s)
+        if state is None:
+            state = self.start(dt, inputs)
+        memory = {k: state[k] for k in _MEMORY}
+        ref, memory_after = build_reference(t, dt, inputs, memory)
+        par = self.parameter_array(dt)
+        st = state.writable()
+        n = ref.shape[0]
+        k0 = (record_every - 1 - state.steps) % record_every  # first recorded step of this chunk
+        out = np.empty((len(range(k0, n, record_every)), OUT.size))
+        platform_run(par, self.tyre_array(), st, ref, dt, record_every, state.steps, out)
+        for k, v in memory_after.items():
+            st[getattr(STATE, k)] = v
+        ch = {name: out[:, j] for j, name in enumerate(CHANNELS)}
+        keep = ref[k0 + 1::record_every]  # reference state at the recorded instants
+        m = min(len(keep), out.shape[0])
+        err = np.hypot(ch["x_m"][:m] - keep[:m, REF.x_m], ch["y_m"][:m] - keep[:m, REF.y_m])
+        mu = np.column_stack([ch[f"mu_use{i}"] for i in (1, 2, 3)])
+        summary = {
+            "steps": n, "dt_s": dt,
+            "beyond_friction_steps": int(np.count_nonzero(ch["beyond_friction"])) * record_every,
+            "lift_off_steps": int(np.count_nonzero(ch["lift_off"])) * record_every,
+            "max_mu_use": float(mu.max()) if mu.size else 0.0,
+            "max_position_error_m": float(err.max()) if err.size else 0.0,
+            "wheel_inertia_kgm2": float(self.drive.inertia_kgm2),
+        }
+        return PlatformResult(t[k0::record_every], ch, summary, state.after(st, t[-1], dt, n))
+
+
+_MEMORY = ("ref_x_m", "ref_y_m", "ref_v_x_mps", "ref_v_y_mps", "ref_psi_rad", "ref_yaw_rate_radps")
+
+
+def build_reference(t_s: ArrayLike, dt_s: float, reference: Mapping[str, ArrayLike],
+                    memory: Mapping[str, float]) -> tuple[NDArray[np.float64], dict[str, float]]:
+    """Kernel reference rows (n, REF.size) from MCA-style channels; returns ``(ref, memory)``.
+
+    ``reference`` holds ``a_cmd_x_mps2``, ``a_cmd_y_mps2`` (platform frame P of the reference,
+    required) and optionally ``a_washout_x_mps2``, ``a_washout_y_mps2`` (E), ``psi_rad``,
+    ``v_x_mps``, ``v_y_mps``, ``x_m``, ``y_m`` (E) — the channels of ``ideal_mca``'s result.
+    Row k (step from t_{k-1} to t_k): feed-forward a_ff = R(psi_ref,k-1) a_cmd,k + a_wo,k, the
+    reference state at t_{k-1}, yaw rate and yaw acceleration of the reference by backward
+    differences. Missing velocities/positions are integrated from a_ff like the MCA does
+    (semi-implicit Euler). ``memory`` is the reference's state before the first sample
+    (``ref_x_m, ref_y_m, ref_v_x_mps, ref_v_y_mps, ref_psi_rad, ref_yaw_rate_radps``); the returned
+    one is after the last, so consecutive chunks build the rows of one pass.
+    """
+    t = np.asarray(t_s, float)
+    n = t.size
+    dt = float(dt_s)
+
+    def chan(name, default=None):
+        if name not in reference:
+            return None if default is None else np.full(n, float(default))
+        return signal(reference[name], name=f"reference {name!r}", n=n)
+
+    ax, ay = chan("a_cmd_x_mps2"), chan("a_cmd_y_mps2")
+    if ax is None or ay is None:
+        raise ParameterError("reference needs a_cmd_x_mps2 and a_cmd_y_mps2 (platform frame, m/s^2)")
+    x0, y0, vx0, vy0 = (float(memory[k]) for k in ("ref_x_m", "ref_y_m", "ref_v_x_mps", "ref_v_y_mps"))
+    psi0, r0 = float(memory["ref_psi_rad"]), float(memory["ref_yaw_rate_radps"])
+    wox, woy = chan("a_washout_x_mps2", 0.0), chan("a_washout_y_mps2", 0.0)
+    psi = chan("psi_rad", psi0)
+    psi_prev = np.concatenate([[psi0], psi[:-1]])
+    r = np.diff(np.concatenate([[psi0], psi])) / dt
+    rdot = np.diff(np.concatenate([[r0], r])) / dt
+    c, s = np.cos(psi_prev), np.sin(psi_prev)
+    affx = c * ax - s * ay + wox
+    affy = s * ax + c * ay + woy
+
+    def integrate(start, rate):  # v_k = v_{k-1} + a_k dt, sequentially (chunks add up exactly)
+        return np.add.accumulate(np.concatenate([[start], rate * dt]))[1:]
+
+    vx, vy = chan("v_x_mps"), chan("v_y_mps")
+    if vx is None or vy is None:
+        vx, vy = integrate(vx0, affx), integrate(vy0, affy)
+    px, py = chan("x_m"), chan("y_m")
+    if px is None or py is None:
+        px, py = integrate(x0, vx), integrate(y0, vy)
+    ref = np.empty((n, REF.size))
+    ref[:, REF.a_ff_x_mps2], ref[:, REF.a_ff_y_mps2] = affx, affy
+    ref[:, REF.v_x_mps] = np.concatenate([[vx0], vx[:-1]])
+    ref[:, REF.v_y_mps] = np.concatenate([[vy0], vy[:-1]])
+    ref[:, REF.x_m] = np.concatenate([[x0], px[:-1]])
+    ref[:, REF.y_m] = np.concatenate([[y0], py[:-1]])
+    ref[:, REF.psi_rad] = psi_prev
+    ref[:, REF.yaw_rate_radps] = r
+    ref[:, REF.yaw_acc_radps2] = rdot
+    after = {"ref_x_m": float(px[-1]), "ref_y_m": float(py[-1]), "ref_v_x_mps": float(vx[-1]),
+             "ref_v_y_mps": float(vy[-1]), "ref_psi_rad": float(psi[-1]), "ref_yaw_rate_radps": float(r[-1])}
+    return ref, after
 
 
 def simulate_platform(
@@ -405,12 +496,15 @@ def simulate_platform(
 ) -> PlatformResult:
     """Simulate the platform following an MCA reference, at the time step of ``t_s``.
 
+    The shortcut of ``PlatformModel.from_design(design, tyre=..., params=...).simulate(t_s,
+    reference, model.initial_state(...))``.
+
     Parameters
     ----------
     design : Design
     t_s : ndarray, s
-        Uniform time vector (1 ms for 1 kHz); the platform starts at the reference's initial
-        state (at rest at the origin for an MCA result).
+        Uniform time vector (1 ms for 1 kHz); the platform starts one step before ``t_s[0]`` at the
+        reference's initial state (at rest at the origin for an MCA result).
     reference : mapping of str to ndarray
         ``ideal_mca``'s result (or a dict): ``a_cmd_x_mps2, a_cmd_y_mps2`` (P, required),
         optional ``a_washout_x_mps2, a_washout_y_mps2, v_x_mps, v_y_mps, x_m, y_m`` (E) and
@@ -433,57 +527,10 @@ def simulate_platform(
     -------
     PlatformResult
     """
-    tyre = tyre or MagicFormula.for_tyre(design.wheel_unit.tyre)
-    params = params or PlatformParams()
-    record_every = int(record_every)
-    if record_every < 1:
-        raise ParameterError("record_every must be >= 1")
-    ini = {"x_m": 0.0, "y_m": 0.0, "psi_rad": 0.0, "v_x_mps": 0.0, "v_y_mps": 0.0, "yaw_rate_radps": 0.0}
-    unknown = set(initial or {}) - set(ini)
-    if unknown:
-        raise ParameterError(f"initial: unknown keys {sorted(unknown)}; allowed: {', '.join(ini)}")
-    ini.update({k: float(v) for k, v in (initial or {}).items()})
-    ref, dt = build_reference(t_s, reference, x0=ini["x_m"], y0=ini["y_m"], psi0=ini["psi_rad"],
-                              vx0=ini["v_x_mps"], vy0=ini["v_y_mps"], r0=ini["yaw_rate_radps"])
-    par = pack_parameters(design, tyre, params, dt)
-    tp = np.ascontiguousarray(tyre.as_array())
-    if initial_steering_rad is None:
-        r0 = ref[0]
-        c0, s0 = math.cos(ini["psi_rad"]), math.sin(ini["psi_rad"])
-        apx, apy = c0 * r0[0] + s0 * r0[1], -s0 * r0[0] + c0 * r0[1]
-        vpx = c0 * ini["v_x_mps"] + s0 * ini["v_y_mps"]
-        vpy = -s0 * ini["v_x_mps"] + c0 * ini["v_y_mps"]
-        delta0 = np.empty(3)
-        for i in range(3):
-            wx, wy = par[K.PAR["w1x"] + 2 * i], par[K.PAR["w1y"] + 2 * i]
-            cvx, cvy = vpx - ini["yaw_rate_radps"] * wy, vpy + ini["yaw_rate_radps"] * wx
-            if math.hypot(cvx, cvy) > 0.0:
-                delta0[i] = math.atan2(cvy, cvx)
-            else:
-                fx, fy, _ = K.distributed_force(par, apx, apy, r0[K.REF["rdot"]], i)
-                delta0[i] = math.atan2(fy, fx) if (fx or fy) else 0.0
-    else:
-        delta0 = initial_steering_rad
-    st = initial_state(par, tp, x_m=ini["x_m"], y_m=ini["y_m"], psi_rad=ini["psi_rad"], v_x_mps=ini["v_x_mps"],
-                       v_y_mps=ini["v_y_mps"], yaw_rate_radps=ini["yaw_rate_radps"], steering_rad=delta0)
-    n = ref.shape[0]
-    out = np.empty((n // record_every, K.N_OUT))
-    K.platform_run(par, tp, st, ref, dt, record_every, out)
-    t = np.asarray(t_s, float)[record_every - 1::record_every][: out.shape[0]]
-    ch = {name: out[:, j] for j, name in enumerate(K.CHANNELS)}
-    keep = ref[record_every::record_every]  # reference state at the recorded instants
-    m = min(len(keep), out.shape[0])
-    err = np.hypot(ch["x_m"][:m] - keep[:m, K.REF["x"]], ch["y_m"][:m] - keep[:m, K.REF["y"]])
-    mu = np.column_stack([ch[f"mu_use{i}"] for i in (1, 2, 3)])
-    summary = {
-        "steps": n, "dt_s": dt,
-        "beyond_friction_steps": int(np.count_nonzero(ch["beyond_friction"])) * record_every,
-        "lift_off_steps": int(np.count_nonzero(ch["lift_off"])) * record_every,
-        "max_mu_use": float(mu.max()) if mu.size else 0.0,
-        "max_position_error_m": float(err.max()) if err.size else 0.0,
-        "wheel_inertia_kgm2": float(par[K.PAR["wheel_inertia"]]),
-    }
-    return PlatformResult(t, ch, summary, st)
+    model = PlatformModel.from_design(design, tyre=tyre, params=params)
+    t, dt = run_times(t_s, None)
+    state = model.start(dt, reference, initial, initial_steering_rad)
+    return model.simulate(t, reference, state, record_every=record_every)
 
 
 # ----------------------------------------------------------------------------- test reference
@@ -491,141 +538,154 @@ def reference_step(par, tp, st, ref, dt):
     """Plain-Python/numpy version of ``_kernels.platform_step`` (slow; for the tests).
 
     Uses the numpy motion-control functions of ``_control`` (loads, force distribution, contact
-    velocities, kinematic steering, wheel-frame forces) and writes the dynamics out again.
-    Returns ``(new_state, out_row)``.
+    velocities, kinematic steering, wheel-frame forces) and writes the dynamics out again, reading
+    the arrays through the same layouts. Returns ``(new_state, out_row)``.
     """
-    from wmds.tyre._kernels import mf52_eval
-
-    P, S, Wi = K.PAR, K.ST, K.W
+    P, S, Wl, O, Wo = PAR, STATE, WHEEL, OUT, WHEEL_OUT
     st = np.array(st, float)
-    out = np.zeros(K.N_OUT)
-    w = par[P["w1x"]:P["w1x"] + 6].reshape(3, 2)
-    m, jz, h = par[P["mass"]], par[P["yaw_inertia"]], par[P["cog_height"]]
-    psi, r = st[S["psi"]], st[S["r"]]
+    out = np.zeros(O.size)
+    w = np.column_stack([par[P.block("wheel_x_m")], par[P.block("wheel_y_m")]])
+    m, jz, h = par[P.mass_kg], par[P.yaw_inertia_kgm2], par[P.cog_height_m]
+    sp, dp = PAR.steering, PAR.drive
+    psi, r = st[S.psi_rad], st[S.yaw_rate_radps]
     rot = np.array([[math.cos(psi), -math.sin(psi)], [math.sin(psi), math.cos(psi)]])
-    pos, vel = st[[S["x"], S["y"]]], st[[S["vx"], S["vy"]]]
-    a_dem_e = ref[[0, 1]] + par[P["k_v"]] * (ref[[2, 3]] - vel) + par[P["k_p"]] * (ref[[4, 5]] - pos)
-    rdd = ref[8] + par[P["k_r"]] * (ref[7] - r) + par[P["k_psi"]] * (ref[6] - psi)
+    pos, vel = st[[S.x_m, S.y_m]], st[[S.v_x_mps, S.v_y_mps]]
+    a_ff_e = ref[[REF.a_ff_x_mps2, REF.a_ff_y_mps2]]
+    a_dem_e = a_ff_e + par[P.k_v_1ps] * (ref[[REF.v_x_mps, REF.v_y_mps]] - vel) + par[P.k_p_1ps2] * (
+        ref[[REF.x_m, REF.y_m]] - pos)
+    rdd = (ref[REF.yaw_acc_radps2] + par[P.k_r_1ps] * (ref[REF.yaw_rate_radps] - r)
+           + par[P.k_psi_1ps2] * (ref[REF.psi_rad] - psi))
     a_dem = rot.T @ a_dem_e
     vp = rot.T @ vel
-    dist = distribute_forces(w, m, jz, h, a_dem[0], a_dem[1], rdd, peak_friction=par[P["mu_peak"]], g=par[P["g"]])
-    a_ff = rot.T @ ref[[0, 1]]  # feed-forward demand in P: the steering direction at standstill
-    dist_ff = distribute_forces(w, m, jz, h, a_ff[0], a_ff[1], ref[8], peak_friction=par[P["mu_peak"]], g=par[P["g"]])
-    fz_all = quasi_static_wheel_loads(w, m, h, st[S["apx"]], st[S["apy"]], g=par[P["g"]])
+    mu_peak, g = par[P.mu_peak], par[P.g_mps2]
+    dist = distribute_forces(w, m, jz, h, a_dem[0], a_dem[1], rdd, peak_friction=mu_peak, g=g)
+    a_ff = rot.T @ a_ff_e  # feed-forward demand in P: the steering direction at standstill
+    dist_ff = distribute_forces(w, m, jz, h, a_ff[0], a_ff[1], ref[REF.yaw_acc_radps2], peak_friction=mu_peak, g=g)
+    fz_all = quasi_static_wheel_loads(w, m, h, st[S.a_x_mps2], st[S.a_y_mps2], g=g)
     cv_all = wheel_velocities(w, vp[0], vp[1], r)
-    q = par[P["steer_reference_weight"]]
-    vref_p = rot.T @ ref[[2, 3]]
-    kv_all = (1 - q) * cv_all + q * wheel_velocities(w, vref_p[0], vref_p[1], ref[7])
-    b = K.WHEEL0 + K.WSTRIDE * np.arange(3)
-    delta = st[b + Wi["delta"]]
+    q = par[P.steer_reference_weight]
+    vref_p = rot.T @ ref[[REF.v_x_mps, REF.v_y_mps]]
+    kv_all = (1 - q) * cv_all + q * wheel_velocities(w, vref_p[0], vref_p[1], ref[REF.yaw_rate_radps])
+    b = S.wheels + Wl.size * np.arange(3)
+    delta = st[b + Wl.delta_rad]
     fw_dem = wheel_frame_forces(dist.forces_n, delta)
     fsum = np.zeros(2)
     msum = 0.0
     react = 0.0
-    wheel_torque_total = np.zeros(3)
+    unit_torque = np.zeros(3)
     for i in range(3):
         bi = b[i]
         fd = dist.forces_n[i]
         cv = kv_all[i]
         spd = float(np.hypot(*cv))
-        wv = min(spd / par[P["v_blend"]], 1.0)
-        d, cert = blend_steering_line(cv, dist_ff.forces_n[i], par[P["v_blend"]], par[P["f_blend"]],
-                                      par[P["steer_full_rate_force"]])
-        dkin = st[bi + Wi["delta_kin"]]
+        wv = min(spd / par[P.v_blend_mps], 1.0)
+        d, cert = blend_steering_line(cv, dist_ff.forces_n[i], par[P.v_blend_mps], par[P.f_blend_n],
+                                      par[P.steer_full_rate_force_n])
+        dkin = st[bi + Wl.delta_kin_rad]
         dref, dsign = kinematic_steering(d, dkin)
         dref, dsign = float(dref), float(dsign)
         if cert < 1.0:  # the target moves at most at cert times the steering rate limit
-            lim = float(cert) * par[P["steer_rate_max"]] * dt
+            lim = float(cert) * par[sp + STEER.rate_max_radps] * dt
             dref = float(np.clip(dref, dkin - lim, dkin + lim))
-        st[bi + Wi["delta_kin"]] = dref
-        if par[P["slip_ff_iterations"]] > 0 and wv > 0 and st[bi + Wi["kya"]] < 0:
+        st[bi + Wl.delta_kin_rad] = dref
+        kya = st[bi + Wl.kya_npr]
+        if par[P.slip_ff_iterations] > 0 and wv > 0 and kya < 0:
             kin = dref
             dsign = 1.0 if math.cos(kin) * cv[0] + math.sin(kin) * cv[1] >= 0.0 else -1.0
-            for _ in range(int(par[P["slip_ff_iterations"]])):
+            for _ in range(int(par[P.slip_ff_iterations])):
                 fyw = float(wheel_frame_forces(fd, dref)[1])
-                a_ff = float(np.clip(fyw / st[bi + Wi["kya"]], -par[P["slip_ff_alpha_max"]],
-                                     par[P["slip_ff_alpha_max"]]))
-                dref = kin - dsign * wv * a_ff
-        re, omega, drate = st[bi + Wi["re"]], st[bi + Wi["omega"]], st[bi + Wi["delta_rate"]]
+                a_slip = float(np.clip(fyw / kya, -par[P.slip_ff_alpha_max_rad], par[P.slip_ff_alpha_max_rad]))
+                dref = kin - dsign * wv * a_slip
+        re, omega, drate = st[bi + Wl.re_m], st[bi + Wl.omega_radps], st[bi + Wl.delta_rate_radps]
         cd, sd = math.cos(delta[i]), math.sin(delta[i])
         along = cd * (a_dem[0] - rdd * w[i, 1]) + sd * (a_dem[1] + rdd * w[i, 0])
-        tcmd = (fw_dem[i, 0] * re + par[P["wheel_inertia"]] * along / re - st[bi + Wi["my"]]) * par[P["drive_on"]]
-        tlim = par[P["wheel_torque_max"]]
+        jw = par[dp + DRIVE.inertia_kgm2]
+        tcmd = (fw_dem[i, 0] * re + jw * along / re - st[bi + Wl.resist_nm]) * par[P.drive_on]
+        tlim = par[dp + DRIVE.torque_max_nm]
         if omega != 0:
-            tlim = min(tlim, par[P["power_max"]] / abs(omega))
+            tlim = min(tlim, par[dp + DRIVE.power_max_w] / abs(omega))
         tcmd = float(np.clip(tcmd, -tlim, tlim))
         fz = float(fz_all[i])
         vw = wheel_frame_forces(cv_all[i], delta[i])
         vxw, vyw = float(vw[0]), float(vw[1])
-        u0, v0 = st[bi + Wi["u"]], st[bi + Wi["v"]]
-        sx, sy = max(st[bi + Wi["sigx"]], par[P["sigma_min"]]), max(st[bi + Wi["sigy"]], par[P["sigma_min"]])
-        u1, v1, kap, tal = relaxed_slip_step(u0, v0, vxw - omega * re, vyw, vxw, sx, sy, dt,
-                                             par[P["kappa_max"]], par[P["tan_alpha_max"]], par[P["sigma_min"]])
-        tau, kmax, tmax = par[P["carcass_damping_time"]], par[P["kappa_max"]], par[P["tan_alpha_max"]]
+        u0, v0 = st[bi + Wl.u_m], st[bi + Wl.v_m]
+        smin = par[P.sigma_min_m]
+        sx, sy = max(st[bi + Wl.sigma_x_m], smin), max(st[bi + Wl.sigma_y_m], smin)
+        kmax, tmax = par[P.kappa_max], par[P.tan_alpha_max]
+        u1, v1, kap, tal = relaxed_slip_step(u0, v0, vxw - omega * re, vyw, vxw, sx, sy, dt, kmax, tmax, smin)
+        tau = par[P.carcass_damping_time_s]
         kap = float(np.clip(kap + tau * (u1 - u0) / dt / sx, -kmax, kmax))
         tal = float(np.clip(tal - tau * (v1 - v0) / dt / sy, -tmax, tmax))
         alp = math.atan(tal)
         sv = -1.0 if vxw < 0 else 1.0
-        nw = par[P["wheels_per_unit"]]
+        nw = par[P.wheels_per_unit]
         res = [float(x) for x in mf52_eval(tp, np.float64(fz / nw), np.float64(kap), np.float64(alp), np.float64(0.0),
                                            np.float64(abs(vxw)))]
         ftx, fty = nw * res[0], nw * res[1]
-        mz = nw * sv * res[2] * par[P["aligning_on"]]
+        mz = nw * sv * res[2] * par[P.aligning_on]
         vwh = omega * re
-        my = (-float(np.clip(vwh / par[P["v_roll_smooth"]], -1.0, 1.0)) * max(fz, 0.0) / par[P["g"]]
-              * (par[P["resist_k0"]] + par[P["resist_k1"]] * abs(vwh)) * re)
-        res[6] *= nw
-        st[bi + Wi["u"]], st[bi + Wi["v"]], st[bi + Wi["my"]] = u1, v1, my
+        my = (-float(np.clip(vwh / par[P.v_roll_smooth_mps], -1.0, 1.0)) * max(fz, 0.0) / g
+              * (par[P.resist_k0_mps2] + par[P.resist_k1_per_s] * abs(vwh)) * re)
+        st[bi + Wl.u_m], st[bi + Wl.v_m], st[bi + Wl.resist_nm] = u1, v1, my
         if fz > 0:
-            st[bi + Wi["sigx"]], st[bi + Wi["sigy"]], st[bi + Wi["re"]] = res[7], res[8], res[9]
-            st[bi + Wi["kya"]], st[bi + Wi["mux"]] = res[6], res[10]
-        mux = st[bi + Wi["mux"]]
+            st[bi + Wl.sigma_x_m], st[bi + Wl.sigma_y_m], st[bi + Wl.re_m] = res[7], res[8], res[9]
+            st[bi + Wl.kya_npr], st[bi + Wl.mux] = nw * res[6], res[10]
+        mux = st[bi + Wl.mux]
         mu_use = math.hypot(ftx, fty) / (mux * fz) if (fz > 0 and mux > 0) else 0.0
-        fade = max(0.0, 1.0 - abs(vxw) / par[P["bore_v_fade"]])
+        fade = max(0.0, 1.0 - abs(vxw) / par[P.bore_v_fade_mps])
         mb = 0.0
         if fz > 0 and fade > 0:
-            q = (drate + r) / par[P["bore_rate0"]]
-            mb = -(2 / 3) * mux * fz * par[P["bore_radius"]] * fade * q / math.sqrt(1 + q * q)
-        tst = K.steering_torque.py_func(par, dref - delta[i], drate)
+            qb = (drate + r) / par[P.bore_rate0_radps]
+            mb = -(2 / 3) * mux * fz * par[P.bore_radius_m] * fade * qb / math.sqrt(1 + qb * qb)
+        tst = steering_torque.py_func(par, sp, dref - delta[i], drate)
         react += tst
         fp = rot2(delta[i]) @ np.array([ftx, fty])
         fsum += fp
         msum += w[i, 0] * fp[1] - w[i, 1] * fp[0]
-        tact = st[bi + Wi["torque"]]
-        st[bi + Wi["omega"]] = omega + (tact - ftx * re + my) / par[P["wheel_inertia"]] * dt
-        lag = par[P["torque_lag"]]
-        st[bi + Wi["torque"]] = tcmd + (tact - tcmd) * math.exp(-dt / lag) if lag > 0 else tcmd
-        wheel_torque_total[i] = tst + mz + mb
-        o = K.NB + K.NW * i
-        out[o:o + 16] = [fz, ftx, fty, mz, kap, alp, 0, 0, dref, tst, 0, tact, tcmd, mu_use,
-                         float(dist.friction_utilisation[i]), my]
-        out[K.NB - 1] = max(out[K.NB - 1], 1.0 if fz <= 0 else 0.0)
+        tact = st[bi + Wl.torque_nm]
+        st[bi + Wl.omega_radps] = omega + (tact - ftx * re + my) / jw * dt
+        lag = par[dp + DRIVE.torque_lag_s]
+        st[bi + Wl.torque_nm] = tcmd + (tact - tcmd) * math.exp(-dt / lag) if lag > 0 else tcmd
+        unit_torque[i] = tst + mz + mb
+        o = O.wheels + Wo.size * i
+        row = {"fz_n": fz, "fx_n": ftx, "fy_n": fty, "mz_nm": mz, "kappa": kap, "alpha_rad": alp, "delta_rad": 0.0,
+               "delta_rate_radps": 0.0, "delta_ref_rad": dref, "steer_torque_nm": tst, "omega_radps": 0.0,
+               "torque_nm": tact, "torque_cmd_nm": tcmd, "mu_use": mu_use,
+               "mu_dem": float(dist.friction_utilisation[i]), "resist_nm": my}
+        out[o:o + Wo.size] = Wo.pack(row)
+        out[O.lift_off] = max(out[O.lift_off], 1.0 if fz <= 0 else 0.0)
     a_e = rot @ fsum / m
     rdot = (msum - react) / jz
+    js = par[sp + STEER.inertia_kgm2]
     for i in range(3):
         bi = b[i]
-        o = K.NB + K.NW * i
-        st[bi + Wi["delta_rate"]] += (wheel_torque_total[i] / par[P["steer_inertia"]] - rdot) * dt
-        st[bi + Wi["delta"]] += st[bi + Wi["delta_rate"]] * dt
-        out[o + 6], out[o + 7], out[o + 10] = st[bi + Wi["delta"]], st[bi + Wi["delta_rate"]], st[bi + Wi["omega"]]
-    st[S["vx"]], st[S["vy"]] = vel + a_e * dt
-    st[S["r"]] = r + rdot * dt
-    st[S["x"]] += st[S["vx"]] * dt
-    st[S["y"]] += st[S["vy"]] * dt
-    st[S["psi"]] = psi + st[S["r"]] * dt
+        o = O.wheels + Wo.size * i
+        st[bi + Wl.delta_rate_radps] += (unit_torque[i] / js - rdot) * dt
+        st[bi + Wl.delta_rad] += st[bi + Wl.delta_rate_radps] * dt
+        out[o + Wo.delta_rad] = st[bi + Wl.delta_rad]
+        out[o + Wo.delta_rate_radps] = st[bi + Wl.delta_rate_radps]
+        out[o + Wo.omega_radps] = st[bi + Wl.omega_radps]
+    st[S.v_x_mps], st[S.v_y_mps] = vel + a_e * dt
+    st[S.yaw_rate_radps] = r + rdot * dt
+    st[S.x_m] += st[S.v_x_mps] * dt
+    st[S.y_m] += st[S.v_y_mps] * dt
+    st[S.psi_rad] = psi + st[S.yaw_rate_radps] * dt
     ap = fsum / m
-    st[S["apx"]], st[S["apy"]], st[S["rdot"]] = ap[0], ap[1], rdot
-    hx, hy = par[P["head_x"]], par[P["head_y"]]
-    vpn = rot.T @ st[[S["vx"], S["vy"]]]
-    rn = st[S["r"]]
-    out[:18] = [st[S["x"]], st[S["y"]], st[S["psi"]], st[S["vx"]], st[S["vy"]], rn, rdot,
-                a_e[0], a_e[1], vpn[0], vpn[1], ap[0], ap[1],
-                ap[0] - rdot * hy - rn * rn * hx, ap[1] + rdot * hx - rn * rn * hy, a_dem[0], a_dem[1], rdd]
-    out[18] = 1.0 if bool(dist.beyond_friction) else 0.0
+    st[S.a_x_mps2], st[S.a_y_mps2], st[S.yaw_acc_radps2] = ap[0], ap[1], rdot
+    hx, hy = par[P.head_x_m], par[P.head_y_m]
+    vpn = rot.T @ st[[S.v_x_mps, S.v_y_mps]]
+    rn = st[S.yaw_rate_radps]
+    body = {"x_m": st[S.x_m], "y_m": st[S.y_m], "psi_rad": st[S.psi_rad], "v_x_mps": st[S.v_x_mps],
+            "v_y_mps": st[S.v_y_mps], "yaw_rate_radps": rn, "yaw_acc_radps2": rdot, "a_e_x_mps2": a_e[0],
+            "a_e_y_mps2": a_e[1], "v_p_x_mps": vpn[0], "v_p_y_mps": vpn[1], "a_x_mps2": ap[0], "a_y_mps2": ap[1],
+            "f_head_x_mps2": ap[0] - rdot * hy - rn * rn * hx, "f_head_y_mps2": ap[1] + rdot * hx - rn * rn * hy,
+            "a_dem_x_mps2": a_dem[0], "a_dem_y_mps2": a_dem[1], "yaw_acc_dem_radps2": rdd,
+            "beyond_friction": 1.0 if bool(dist.beyond_friction) else 0.0}
+    for k, v in body.items():
+        out[getattr(O, k)] = v
     return st, out
 
 
 def rot2(a: float) -> NDArray[np.float64]:
     """Rotation matrix by angle a (W_i to P)."""
     return np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
-

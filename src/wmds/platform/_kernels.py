@@ -1,16 +1,21 @@
 """Numba kernels of the planar platform dynamics (04-platform.md; docs/platform-dynamics.md).
 
 One fixed step of the closed loop (controller + wheel units + tyres + planar body) is
-:func:`platform_step`; :func:`platform_run` loops it over a whole reference record. Everything
-is scalar arithmetic on flat float64 arrays, allocation-free:
+:func:`platform_step`, built from small compiled stages (demand, kinematic steering, slip
+feed-forward, drive command, tyre, resistance and bore torques, steering drive, wheel spin, body);
+:func:`platform_run` loops it over a whole reference record. Everything is scalar arithmetic on
+flat float64 arrays, allocation-free, addressed only through the layouts below (the packer
+``PlatformModel.parameter_array``, the state class ``PlatformState`` and the plain-Python
+``reference_step`` use the same ones):
 
-- ``par``: platform/controller parameters, index map :data:`PAR` (built by
-  ``_dynamics.pack_parameters``);
+- ``par``: :data:`PAR`, with the steering drive's block :data:`STEER` at ``PAR.steering`` and the
+  wheel drive's block :data:`DRIVE` at ``PAR.drive``;
 - ``tp``: the Magic Formula parameter array (``MagicFormula.as_array()``);
-- ``st``: the state, owned by the simulation, index map :data:`ST` (body) and per wheel
-  ``WHEEL0 + WSTRIDE * i + W_*``;
-- ``ref``: one row of the reference, columns :data:`REF`;
-- ``out``: one output row, columns :data:`CHANNELS`.
+- ``st``: :data:`STATE`, the body, the reference's memory and three :data:`WHEEL` records;
+- ``ref``: one input row, :data:`REF`;
+- ``out``: one output row, :data:`OUT` (body channels, then three :data:`WHEEL_OUT` records,
+  named :data:`CHANNELS`);
+- ``work``: :data:`WORK`, scratch the step needs between its wheel loop and the body update.
 
 Frames: earth E, platform P (origin at the centroid of the wheel triangle, below the CoG), wheel
 W_i (x along the wheel heading, ISO-W as the tyre). Steering angle delta_i: heading of wheel i in
@@ -24,71 +29,94 @@ import math
 import numpy as np
 from numba import njit
 
-from wmds.tyre._kernels import mf52_all, relaxed_slip_step
+from wmds._geometry import contact_point_velocity_kernel
+from wmds._layout import layout
+from wmds.tyre import mf52_all, relaxed_slip_step
 
-# ----------------------------------------------------------------------------- index maps
-_PAR_NAMES = (
-    "mass", "yaw_inertia", "cog_height", "g",
-    "w1x", "w1y", "w2x", "w2y", "w3x", "w3y",          # wheel contact points in P, m
-    "t1x", "t1y", "t2x", "t2y", "t3x", "t3y",          # unit tangents e_z x r_i/|r_i|
-    "radius_sum",                                      # sum of |r_i|, m
-    "inv00", "inv01", "inv02", "inv10", "inv11", "inv12", "inv20", "inv21", "inv22",  # load matrix^-1
-    "steer_inertia", "steer_kp", "steer_kv", "steer_rate_max", "steer_acc_max", "steer_dec_frac",
-    "wheel_inertia", "torque_lag", "wheel_torque_max", "power_max",
-    "k_v", "k_p", "k_r", "k_psi",
-    "v_blend", "f_blend", "carcass_damping_time", "kappa_max", "tan_alpha_max", "sigma_min",
-    "mu_peak", "v_roll_smooth", "slip_ff_iterations", "slip_ff_alpha_max",
-    "head_x", "head_y",
-    "bore_radius", "bore_rate0", "bore_v_fade", "aligning_on", "steer_reference_weight",
-    "wheels_per_unit",
-    "resist_k0", "resist_k1", "drive_on",              # driving resistance F_R = m (k0 + k1 v); 0 = coast
-    "steer_full_rate_force",                           # wheel force at which the target may jump, N
+# ----------------------------------------------------------------------------- layouts
+STEER = layout(
+    "SteeringDrivePar",
+    "inertia_kgm2",                 # about the steering axis
+    "position_gain_1ps",            # kp: rate demand kp |e| in the position loop
+    "rate_gain_1ps",                # kv, discretised exactly: (1 - exp(-kv dt)) / dt
+    "rate_max_radps", "acc_max_radps2",
+    "deceleration_fraction",        # the position loop brakes at this share of acc_max
 )
-PAR: dict[str, int] = {n: i for i, n in enumerate(_PAR_NAMES)}
-N_PAR = len(_PAR_NAMES)
-
-_ST_NAMES = ("x", "y", "psi", "vx", "vy", "r", "apx", "apy", "rdot")
-ST: dict[str, int] = {n: i for i, n in enumerate(_ST_NAMES)}
-WHEEL0 = 10
-WSTRIDE = 13
-_W_NAMES = ("delta", "delta_rate", "omega", "torque", "u", "v", "sigx", "sigy", "re", "kya", "mux", "my",
-            "delta_kin")  # delta_kin: the (rate-limited) kinematic steering target
-W: dict[str, int] = {n: i for i, n in enumerate(_W_NAMES)}
-N_ST = WHEEL0 + 3 * WSTRIDE
-
-_REF_NAMES = ("a_ff_x", "a_ff_y", "v_x", "v_y", "x", "y", "psi", "r", "rdot")
-REF: dict[str, int] = {n: i for i, n in enumerate(_REF_NAMES)}
-N_REF = len(_REF_NAMES)
-
-_BODY_CHANNELS = (
+DRIVE = layout(
+    "WheelDrivePar",
+    "inertia_kgm2",                 # reduced to the wheel
+    "torque_lag_s", "torque_max_nm", "power_max_w",
+)
+PAR = layout(
+    "PlatformPar",
+    "mass_kg", "yaw_inertia_kgm2", "cog_height_m", "g_mps2",
+    ("wheel_x_m", 3), ("wheel_y_m", 3),        # contact points in P
+    ("tangent_x", 3), ("tangent_y", 3),        # unit tangents e_z x r_i / |r_i|
+    "radius_sum_m",                            # sum of |r_i|
+    ("load_inverse", 9),                       # inverse of the load balance matrix, row-major
+    ("steering", STEER.size), ("drive", DRIVE.size),
+    "k_v_1ps", "k_p_1ps2", "k_r_1ps", "k_psi_1ps2",
+    "v_blend_mps", "f_blend_n", "carcass_damping_time_s", "kappa_max", "tan_alpha_max", "sigma_min_m",
+    "mu_peak", "v_roll_smooth_mps", "slip_ff_iterations", "slip_ff_alpha_max_rad",
+    "head_x_m", "head_y_m",
+    "bore_radius_m", "bore_rate0_radps", "bore_v_fade_mps", "aligning_on", "steer_reference_weight",
+    "wheels_per_unit",
+    "resist_k0_mps2", "resist_k1_per_s", "drive_on",   # driving resistance F_R = m (k0 + k1 v); 0 = coast
+    "steer_full_rate_force_n",                 # wheel force at which the steering target may jump
+)
+WHEEL = layout(
+    "WheelState",
+    "delta_rad", "delta_rate_radps", "omega_radps", "torque_nm",
+    "u_m", "v_m",                              # contact-patch deflections (relaxed slip)
+    "sigma_x_m", "sigma_y_m", "re_m", "kya_npr", "mux",   # tyre's last relaxation lengths, R_e, K_ya, mu_x
+    "resist_nm",                               # driving-resistance torque of the last step
+    "delta_kin_rad",                           # the (rate-limited) kinematic steering target
+)
+STATE = layout(
+    "PlatformStateLayout",
+    "x_m", "y_m", "psi_rad", "v_x_mps", "v_y_mps", "yaw_rate_radps",   # body in E
+    "a_x_mps2", "a_y_mps2", "yaw_acc_radps2",  # last acceleration in P (loads) and yaw acceleration
+    # the reference's last sample (a chunked run continues its differences and integrals)
+    "ref_x_m", "ref_y_m", "ref_v_x_mps", "ref_v_y_mps", "ref_psi_rad", "ref_yaw_rate_radps",
+    ("wheels", WHEEL, 3),
+)
+REF = layout(
+    "PlatformRef",
+    "a_ff_x_mps2", "a_ff_y_mps2",              # feed-forward acceleration (E)
+    "v_x_mps", "v_y_mps", "x_m", "y_m", "psi_rad", "yaw_rate_radps", "yaw_acc_radps2",  # reference state
+)
+BODY_OUT = (
     "x_m", "y_m", "psi_rad", "v_x_mps", "v_y_mps", "yaw_rate_radps", "yaw_acc_radps2",
     "a_e_x_mps2", "a_e_y_mps2", "v_p_x_mps", "v_p_y_mps", "a_x_mps2", "a_y_mps2",
     "f_head_x_mps2", "f_head_y_mps2", "a_dem_x_mps2", "a_dem_y_mps2", "yaw_acc_dem_radps2",
     "beyond_friction", "lift_off",
 )
-_WHEEL_CHANNELS = (
-    "fz{}_n", "fx{}_n", "fy{}_n", "mz{}_nm", "kappa{}", "alpha{}_rad", "delta{}_rad",
-    "delta_rate{}_radps", "delta_ref{}_rad", "steer_torque{}_nm", "omega{}_radps", "torque{}_nm",
-    "torque_cmd{}_nm", "mu_use{}", "mu_dem{}", "resist{}_nm",
+_WHEEL_OUT_TEMPLATES = (
+    ("fz_n", "fz{}_n"), ("fx_n", "fx{}_n"), ("fy_n", "fy{}_n"), ("mz_nm", "mz{}_nm"), ("kappa", "kappa{}"),
+    ("alpha_rad", "alpha{}_rad"), ("delta_rad", "delta{}_rad"), ("delta_rate_radps", "delta_rate{}_radps"),
+    ("delta_ref_rad", "delta_ref{}_rad"), ("steer_torque_nm", "steer_torque{}_nm"),
+    ("omega_radps", "omega{}_radps"), ("torque_nm", "torque{}_nm"), ("torque_cmd_nm", "torque_cmd{}_nm"),
+    ("mu_use", "mu_use{}"), ("mu_dem", "mu_dem{}"), ("resist_nm", "resist{}_nm"),
 )
-CHANNELS: tuple[str, ...] = _BODY_CHANNELS + tuple(
-    c.format(i + 1) for i in range(3) for c in _WHEEL_CHANNELS)
-"""Output columns of :func:`platform_run` (``t_s`` is added by the wrapper)."""
-NB = len(_BODY_CHANNELS)
-NW = len(_WHEEL_CHANNELS)
-N_OUT = len(CHANNELS)
+WHEEL_OUT = layout("WheelOut", *(name for name, _ in _WHEEL_OUT_TEMPLATES))
+OUT = layout("PlatformOut", *BODY_OUT, ("wheels", WHEEL_OUT, 3))
+CHANNELS: tuple[str, ...] = BODY_OUT + tuple(
+    template.format(i + 1) for i in range(3) for _, template in _WHEEL_OUT_TEMPLATES)
+"""Output channels of :func:`platform_run`, in the order of :data:`OUT` (``t_s`` is added by the
+wrapper)."""
+WORK = layout("PlatformWork", ("unit_torque_nm", 3))  # total torque on each wheel unit's steering axis
 
 
-# ----------------------------------------------------------------------------- small pieces
+# ----------------------------------------------------------------------------- motion control
 @njit(cache=True)
 def qs_loads(par, ax, ay, i):  # pragma: no cover - jitted
     """Quasi-static load of wheel i for the platform acceleration (ax, ay) in P, N
-    (``quasi_static_wheel_loads``; inverse of the support matrix precomputed)."""
-    m = par[0]
-    b0 = m * par[3]
-    b1 = -m * ax * par[2]
-    b2 = -m * ay * par[2]
-    k = 17 + 3 * i
+    (``quasi_static_wheel_loads``; inverse of the load balance matrix precomputed)."""
+    m = par[PAR.mass_kg]
+    b0 = m * par[PAR.g_mps2]
+    b1 = -m * ax * par[PAR.cog_height_m]
+    b2 = -m * ay * par[PAR.cog_height_m]
+    k = PAR.load_inverse + 3 * i
     return par[k] * b0 + par[k + 1] * b1 + par[k + 2] * b2
 
 
@@ -96,12 +124,12 @@ def qs_loads(par, ax, ay, i):  # pragma: no cover - jitted
 def distributed_force(par, ax, ay, rdot, i):  # pragma: no cover - jitted
     """Wheel i's force in P from the point-mass demand (``distribute_forces``); returns
     ``(fx, fy, quasi-static load)``."""
-    m = par[0]
+    m = par[PAR.mass_kg]
     load = qs_loads(par, ax, ay, i)
-    share = load / (m * par[3])
-    fyaw = par[1] * rdot / par[16]
-    fx = share * m * ax + fyaw * par[10 + 2 * i]
-    fy = share * m * ay + fyaw * par[11 + 2 * i]
+    share = load / (m * par[PAR.g_mps2])
+    fyaw = par[PAR.yaw_inertia_kgm2] * rdot / par[PAR.radius_sum_m]
+    fx = share * m * ax + fyaw * par[PAR.tangent_x + i]
+    fy = share * m * ay + fyaw * par[PAR.tangent_y + i]
     return fx, fy, load
 
 
@@ -169,17 +197,179 @@ def steering_direction(kx, ky, cv, wv, fx, fy, fmag, f_blend, f_full):  # pragma
 
 
 @njit(cache=True)
-def steering_torque(par, e, rate):  # pragma: no cover - jitted
-    """Position-controlled steering drive: cascade of a position loop (rate demand
-    sign(e) min(rate_max, kp |e|, sqrt(2 a_dec |e|))) and a rate loop (torque J kv (rate_dem -
-    rate)), torque limited to J acc_max. Returns the torque at the steering axis, N m."""
-    js = par[26]
+def demand(par, st, ref, c, s):  # pragma: no cover - jitted
+    """Controller: demanded acceleration in P and yaw acceleration (feed-forward plus velocity,
+    position, yaw-rate and yaw feedback on the reference, E). Returns ``(apx, apy, rdd)``."""
+    adx = (ref[REF.a_ff_x_mps2] + par[PAR.k_v_1ps] * (ref[REF.v_x_mps] - st[STATE.v_x_mps])
+           + par[PAR.k_p_1ps2] * (ref[REF.x_m] - st[STATE.x_m]))
+    ady = (ref[REF.a_ff_y_mps2] + par[PAR.k_v_1ps] * (ref[REF.v_y_mps] - st[STATE.v_y_mps])
+           + par[PAR.k_p_1ps2] * (ref[REF.y_m] - st[STATE.y_m]))
+    rdd = (ref[REF.yaw_acc_radps2] + par[PAR.k_r_1ps] * (ref[REF.yaw_rate_radps] - st[STATE.yaw_rate_radps])
+           + par[PAR.k_psi_1ps2] * (ref[REF.psi_rad] - st[STATE.psi_rad]))
+    return c * adx + s * ady, -s * adx + c * ady, rdd
+
+
+@njit(cache=True)
+def kinematic_target(par, st, w, kx, ky, cv, wv, sfx, sfy, dt):  # pragma: no cover - jitted
+    """Kinematic steering target of the wheel record at ``w``: the blended line
+    (:func:`steering_direction`), its nearer heading seen from the last target, which moves at
+    most at the steering rate limit times the certainty (a small or ill-defined demand is followed
+    slowly). Stores the new target in the state; returns ``(delta_ref, drive sign)``."""
+    smag = math.hypot(sfx, sfy)
+    dx, dy, cert = steering_direction(kx, ky, cv, wv, sfx, sfy, smag, par[PAR.f_blend_n],
+                                      par[PAR.steer_full_rate_force_n])
+    dkin = st[w + WHEEL.delta_kin_rad]
+    dref, dsign = nearest_heading(dx, dy, dkin)
+    if cert < 1.0:
+        lim = cert * par[PAR.steering + STEER.rate_max_radps] * dt
+        if dref > dkin + lim:
+            dref = dkin + lim
+        elif dref < dkin - lim:
+            dref = dkin - lim
+    st[w + WHEEL.delta_kin_rad] = dref
+    return dref, dsign
+
+
+@njit(cache=True)
+def slip_feed_forward(par, st, w, dref, kx, ky, wv, fdx, fdy):  # pragma: no cover - jitted
+    """Enhanced controller: the steering target turned by the slip angle the linearised tyre needs
+    for the wheel's lateral demand (iterated; capped). Returns the new target."""
+    nit = int(par[PAR.slip_ff_iterations])
+    kya = st[w + WHEEL.kya_npr]
+    if nit <= 0 or wv <= 0.0 or kya >= 0.0:
+        return dref
+    kin = dref
+    # rolling forwards (+1) or backwards (-1) along the contact-point velocity
+    dsign = 1.0 if math.cos(kin) * kx + math.sin(kin) * ky >= 0.0 else -1.0
+    amax = par[PAR.slip_ff_alpha_max_rad]
+    for _ in range(nit):
+        fyw = -math.sin(dref) * fdx + math.cos(dref) * fdy
+        alpha_ff = fyw / kya  # ISO-W: Kya < 0
+        if alpha_ff > amax:
+            alpha_ff = amax
+        elif alpha_ff < -amax:
+            alpha_ff = -amax
+        dref = kin - dsign * wv * alpha_ff
+    return dref
+
+
+@njit(cache=True)
+def drive_torque_limit(par, o, omega):  # pragma: no cover - jitted
+    """Largest drive torque at the wheel speed ``omega`` (drive block at offset ``o``): the torque
+    limit, and the power limit above the corner speed, N m."""
+    tlim = par[o + DRIVE.torque_max_nm]
+    if abs(omega) * tlim > par[o + DRIVE.power_max_w]:
+        tlim = par[o + DRIVE.power_max_w] / abs(omega)
+    return tlim
+
+
+@njit(cache=True)
+def drive_command(par, st, w, cd, sd, fdx, fdy, along):  # pragma: no cover - jitted
+    """Drive torque command of the wheel record at ``w``: its share of the demand along its actual
+    heading (cd, sd) times R_e, plus the wheel inertia times the demanded contact acceleration
+    ``along``, minus the resistance torque (feed-forward), limited. N m."""
+    re = st[w + WHEEL.re_m]
+    fxw_dem = cd * fdx + sd * fdy
+    tcmd = ((fxw_dem * re + par[PAR.drive + DRIVE.inertia_kgm2] * along / re - st[w + WHEEL.resist_nm])
+            * par[PAR.drive_on])
+    tlim = drive_torque_limit(par, PAR.drive, st[w + WHEEL.omega_radps])
+    if tcmd > tlim:
+        tcmd = tlim
+    elif tcmd < -tlim:
+        tcmd = -tlim
+    return tcmd
+
+
+@njit(cache=True)
+def tyre_forces(par, tp, st, w, fz, vxw, vyw, dt):  # pragma: no cover - jitted
+    """Tyre of the wheel record at ``w`` under load ``fz`` with contact-point velocity (vxw, vyw)
+    in W_i: relaxed slips with Kelvin-Voigt carcass damping, then the Magic Formula (twin wheels
+    each at fz / n). Advances the deflections and stores the tyre's relaxation lengths, R_e, K_ya
+    and mu_x. Returns ``(fx, fy, mz, kappa, alpha)`` in W_i."""
+    omega = st[w + WHEEL.omega_radps]
+    re = st[w + WHEEL.re_m]
+    smin = par[PAR.sigma_min_m]
+    kmax = par[PAR.kappa_max]
+    tmax = par[PAR.tan_alpha_max]
+    tau = par[PAR.carcass_damping_time_s]
+    u0 = st[w + WHEEL.u_m]
+    v0 = st[w + WHEEL.v_m]
+    sx = max(st[w + WHEEL.sigma_x_m], smin)
+    sy = max(st[w + WHEEL.sigma_y_m], smin)
+    u1, v1, kap, tal = relaxed_slip_step(u0, v0, vxw - omega * re, vyw, vxw, sx, sy, dt, kmax, tmax, smin)
+    kap += tau * (u1 - u0) / dt / sx  # Kelvin-Voigt carcass damping
+    tal -= tau * (v1 - v0) / dt / sy
+    kap = min(max(kap, -kmax), kmax)
+    tal = min(max(tal, -tmax), tmax)
+    alp = math.atan(tal)
+    sv = 1.0
+    if vxw < 0.0:
+        sv = -1.0
+    nw = par[PAR.wheels_per_unit]
+    res = mf52_all(tp, fz / nw, kap, alp, 0.0, abs(vxw))
+    st[w + WHEEL.u_m] = u1
+    st[w + WHEEL.v_m] = v1
+    if fz > 0.0:
+        st[w + WHEEL.sigma_x_m] = res[7]
+        st[w + WHEEL.sigma_y_m] = res[8]
+        st[w + WHEEL.re_m] = res[9]
+        st[w + WHEEL.kya_npr] = nw * res[6]
+        st[w + WHEEL.mux] = res[10]
+    return nw * res[0], nw * res[1], nw * sv * res[2] * par[PAR.aligning_on], kap, alp
+
+
+@njit(cache=True)
+def resistance_torque(par, fz, vwh, re):  # pragma: no cover - jitted
+    """Driving-resistance torque on a wheel (powertrain model): its load share of m (k0 + k1 |v|)
+    at its rolling speed ``vwh`` = omega R_e, against the wheel speed with a linearly smoothed
+    sign. N m."""
+    sgn = min(max(vwh / par[PAR.v_roll_smooth_mps], -1.0), 1.0)
+    return -sgn * max(fz, 0.0) / par[PAR.g_mps2] * (par[PAR.resist_k0_mps2] + par[PAR.resist_k1_per_s] * abs(vwh)) * re
+
+
+@njit(cache=True)
+def bore_torque(par, fz, mux, vxw, wsr):  # pragma: no cover - jitted
+    """Bore torque of the contact patch turning at ``wsr`` relative to the ground, fading with the
+    rolling speed |vxw| (regularised Coulomb friction, (2/3) mu F_z r_b at most). N m."""
+    fade = max(0.0, 1.0 - abs(vxw) / par[PAR.bore_v_fade_mps])
+    if fz <= 0.0 or fade <= 0.0:
+        return 0.0
+    q = wsr / par[PAR.bore_rate0_radps]
+    return -(2.0 / 3.0) * mux * fz * par[PAR.bore_radius_m] * fade * q / math.sqrt(1.0 + q * q)
+
+
+@njit(cache=True)
+def wheel_spin_step(par, st, w, ftx, re, my, tcmd, dt):  # pragma: no cover - jitted
+    """Wheel spin (semi-implicit Euler; tyre force ``ftx`` at the effective radius ``re`` it acted
+    at, resistance torque ``my``) and the drive's first-order torque lag (exact) of the wheel record
+    at ``w``. Returns the torque that acted, N m."""
+    tact = st[w + WHEEL.torque_nm]
+    o = PAR.drive
+    domega = (tact - ftx * re + my) / par[o + DRIVE.inertia_kgm2]
+    st[w + WHEEL.omega_radps] = st[w + WHEEL.omega_radps] + domega * dt
+    if par[o + DRIVE.torque_lag_s] > 0.0:
+        st[w + WHEEL.torque_nm] = tcmd + (tact - tcmd) * math.exp(-dt / par[o + DRIVE.torque_lag_s])
+    else:
+        st[w + WHEEL.torque_nm] = tcmd
+    return tact
+
+
+# ----------------------------------------------------------------------------- steering drive
+@njit(cache=True)
+def steering_torque(sp, o, e, rate):  # pragma: no cover - jitted
+    """Position-controlled steering drive (parameter block :data:`STEER` at offset ``o`` of ``sp``):
+    a position loop (rate demand sign(e) min(rate_max, kp |e|, sqrt(2 a_dec |e|))) and a rate loop
+    (torque J kv (rate_dem - rate)), torque limited to J acc_max. Returns the torque at the
+    steering axis, N m."""
+    js = sp[o + STEER.inertia_kgm2]
+    acc = sp[o + STEER.acc_max_radps2]
     ae = abs(e)
-    rd = min(par[29], par[27] * ae, math.sqrt(2.0 * par[31] * par[30] * ae))
+    rd = min(sp[o + STEER.rate_max_radps], sp[o + STEER.position_gain_1ps] * ae,
+             math.sqrt(2.0 * sp[o + STEER.deceleration_fraction] * acc * ae))
     if e < 0.0:
         rd = -rd
-    t = js * par[28] * (rd - rate)
-    tmax = js * par[30]
+    t = js * sp[o + STEER.rate_gain_1ps] * (rd - rate)
+    tmax = js * acc
     if t > tmax:
         t = tmax
     elif t < -tmax:
@@ -187,49 +377,55 @@ def steering_torque(par, e, rate):  # pragma: no cover - jitted
     return t
 
 
+STEER_STATE = layout("SteeringDriveStateLayout", "delta_rad", "delta_rate_radps")
+STEER_OUT = layout("SteeringDriveOut", "delta_rad", "delta_rate_radps", "torque_nm")
+
+
 @njit(cache=True)
-def steering_step_run(par, angle, n, dt):  # pragma: no cover - jitted
-    """Steering rig: a wheel unit alone (no tyre moments) answering a step of ``angle`` from
-    rest; returns the angle history (n samples, semi-implicit Euler)."""
-    d = 0.0
-    rate = 0.0
-    out = np.empty(n)
-    for k in range(n):
-        t = steering_torque(par, angle - d, rate)
-        rate += t / par[26] * dt
+def steering_run(sp, st, target, external, dt, out):  # pragma: no cover - jitted
+    """Steering rig: a wheel unit alone (no tyre moments) following the angle ``target`` with the
+    external torque ``external`` on its axis (n samples each; semi-implicit Euler, as in the
+    platform). Advances ``st`` (:data:`STEER_STATE`); rows of ``out``: :data:`STEER_OUT` after each
+    step (``torque_nm`` is the drive's torque during the step)."""
+    d = st[STEER_STATE.delta_rad]
+    rate = st[STEER_STATE.delta_rate_radps]
+    js = sp[STEER.inertia_kgm2]
+    for k in range(target.shape[0]):
+        t = steering_torque(sp, 0, target[k] - d, rate)
+        rate += (t + external[k]) / js * dt
         d += rate * dt
-        out[k] = d
-    return out
+        out[k, STEER_OUT.delta_rad] = d
+        out[k, STEER_OUT.delta_rate_radps] = rate
+        out[k, STEER_OUT.torque_nm] = t
+    st[STEER_STATE.delta_rad] = d
+    st[STEER_STATE.delta_rate_radps] = rate
 
 
 # ----------------------------------------------------------------------------- the step
 @njit(cache=True)
-def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
-    """Advance the closed loop by one step dt; writes one row of :data:`CHANNELS` to ``out``."""
-    m = par[0]
-    jz = par[1]
-    psi = st[2]
+def platform_step(par, tp, st, ref, dt, out, work):  # pragma: no cover - jitted
+    """Advance the closed loop by one step dt; writes one row of :data:`OUT` to ``out``."""
+    m = par[PAR.mass_kg]
+    psi = st[STATE.psi_rad]
     c = math.cos(psi)
     s = math.sin(psi)
-    vex = st[3]
-    vey = st[4]
-    r = st[5]
-    # ---------------- controller: demanded acceleration (E), yaw acceleration
-    adx = ref[0] + par[36] * (ref[2] - vex) + par[37] * (ref[4] - st[0])
-    ady = ref[1] + par[36] * (ref[3] - vey) + par[37] * (ref[5] - st[1])
-    rdd = ref[8] + par[38] * (ref[7] - r) + par[39] * (ref[6] - psi)
-    apx = c * adx + s * ady  # demand in P
-    apy = -s * adx + c * ady
-    afx = c * ref[0] + s * ref[1]  # feed-forward demand in P (steering direction at standstill)
-    afy = -s * ref[0] + c * ref[1]
+    vex = st[STATE.v_x_mps]
+    vey = st[STATE.v_y_mps]
+    r = st[STATE.yaw_rate_radps]
+    # ---------------- controller: demanded acceleration (P), yaw acceleration
+    apx, apy, rdd = demand(par, st, ref, c, s)
+    afx = c * ref[REF.a_ff_x_mps2] + s * ref[REF.a_ff_y_mps2]  # feed-forward in P (steering at standstill)
+    afy = -s * ref[REF.a_ff_x_mps2] + c * ref[REF.a_ff_y_mps2]
     vpx = c * vex + s * vey  # platform velocity in P
     vpy = -s * vex + c * vey
     # velocity that the kinematic steering aligns the wheels with: measured, or (weight q) the
     # reference velocity, which keeps the tyres' own forces out of the steering loop
-    q = par[56]
-    kvx = (1.0 - q) * vpx + q * (c * ref[2] + s * ref[3])
-    kvy = (1.0 - q) * vpy + q * (-s * ref[2] + c * ref[3])
-    kr = (1.0 - q) * r + q * ref[7]
+    q = par[PAR.steer_reference_weight]
+    rvx = ref[REF.v_x_mps]
+    rvy = ref[REF.v_y_mps]
+    kvx = (1.0 - q) * vpx + q * (c * rvx + s * rvy)
+    kvy = (1.0 - q) * vpy + q * (-s * rvx + c * rvy)
+    kr = (1.0 - q) * r + q * ref[REF.yaw_rate_radps]
     fsum_x = 0.0
     fsum_y = 0.0
     msum = 0.0
@@ -237,126 +433,54 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
     beyond = 0.0
     lift = 0.0
     for i in range(3):
-        b = 10 + 13 * i
-        wx = par[4 + 2 * i]
-        wy = par[5 + 2 * i]
-        delta = st[b]
-        drate = st[b + 1]
-        omega = st[b + 2]
+        w = STATE.wheels + WHEEL.size * i
+        o = OUT.wheels + WHEEL_OUT.size * i
+        wx = par[PAR.wheel_x_m + i]
+        wy = par[PAR.wheel_y_m + i]
+        delta = st[w + WHEEL.delta_rad]
         # ---- force distribution (demand) and kinematic steering
         fdx, fdy, qload = distributed_force(par, apx, apy, rdd, i)
         fmag = math.hypot(fdx, fdy)
         if qload > 0.0:
-            mu_dem = fmag / (par[46] * qload)
+            mu_dem = fmag / (par[PAR.mu_peak] * qload)
         else:
             mu_dem = math.inf
         if mu_dem > 1.0:
             beyond = 1.0
-        cvx = vpx - r * wy  # contact-point velocity in P
-        cvy = vpy + r * wx
-        kx = kvx - kr * wy  # the one the steering aligns with
-        ky = kvy + kr * wx
+        cvx, cvy = contact_point_velocity_kernel(vpx, vpy, r, wx, wy)
+        kx, ky = contact_point_velocity_kernel(kvx, kvy, kr, wx, wy)  # the one the steering aligns with
         cv = math.hypot(kx, ky)
-        wv = min(cv / par[40], 1.0)
+        wv = min(cv / par[PAR.v_blend_mps], 1.0)
         # at standstill the wheel turns towards its share of the feed-forward demand; the
         # feedback part follows creeping errors and made the steering hunt
-        sfx, sfy, _ = distributed_force(par, afx, afy, ref[8], i)
-        smag = math.hypot(sfx, sfy)
-        dx, dy, cert = steering_direction(kx, ky, cv, wv, sfx, sfy, smag, par[41], par[61])
-        # the nearer heading seen from the last target, which moves at most at the steering
-        # rate limit times the certainty (a small or ill-defined demand is followed slowly)
-        dkin = st[b + 12]
-        dref, dsign = nearest_heading(dx, dy, dkin)
-        if cert < 1.0:
-            lim = cert * par[29] * dt
-            if dref > dkin + lim:
-                dref = dkin + lim
-            elif dref < dkin - lim:
-                dref = dkin - lim
-        st[b + 12] = dref
-        # ---- enhanced controller: slip-angle feed-forward from the linearised tyre
-        nit = int(par[48])
-        if nit > 0 and wv > 0.0 and st[b + 9] < 0.0:
-            kin = dref
-            # rolling forwards (+1) or backwards (-1) along the contact-point velocity
-            dsign = 1.0 if math.cos(kin) * kx + math.sin(kin) * ky >= 0.0 else -1.0
-            alpha_ff = 0.0
-            for _ in range(nit):
-                fyw = -math.sin(dref) * fdx + math.cos(dref) * fdy
-                alpha_ff = fyw / st[b + 9]  # ISO-W: Kya < 0
-                amax = par[49]
-                if alpha_ff > amax:
-                    alpha_ff = amax
-                elif alpha_ff < -amax:
-                    alpha_ff = -amax
-                dref = kin - dsign * wv * alpha_ff
+        sfx, sfy, _ = distributed_force(par, afx, afy, ref[REF.yaw_acc_radps2], i)
+        dref, _ = kinematic_target(par, st, w, kx, ky, cv, wv, sfx, sfy, dt)
+        dref = slip_feed_forward(par, st, w, dref, kx, ky, wv, fdx, fdy)
         # ---- drive torque command from the wheel-frame longitudinal force (actual heading)
         cd = math.cos(delta)
         sd = math.sin(delta)
-        re = st[b + 8]
-        fxw_dem = cd * fdx + sd * fdy
         along = cd * (apx - rdd * wy) + sd * (apy + rdd * wx)  # demanded contact acceleration
-        tcmd = (fxw_dem * re + par[32] * along / re - st[b + 11]) * par[60]  # + resistance feed-forward
-        tlim = par[34]
-        if abs(omega) * tlim > par[35]:
-            tlim = par[35] / abs(omega)
-        if tcmd > tlim:
-            tcmd = tlim
-        elif tcmd < -tlim:
-            tcmd = -tlim
+        tcmd = drive_command(par, st, w, cd, sd, fdx, fdy, along)
         # ---- tyre: load, slip velocities, relaxed slips, Magic Formula
-        fz = qs_loads(par, st[6], st[7], i)
+        fz = qs_loads(par, st[STATE.a_x_mps2], st[STATE.a_y_mps2], i)
         if fz <= 0.0:
             lift = 1.0
         vxw = cd * cvx + sd * cvy
         vyw = -sd * cvx + cd * cvy
-        vsx = vxw - omega * re
-        u0 = st[b + 4]
-        v0 = st[b + 5]
-        sx = max(st[b + 6], par[45])
-        sy = max(st[b + 7], par[45])
-        u1, v1, kap, tal = relaxed_slip_step(u0, v0, vsx, vyw, vxw, sx, sy, dt, par[43], par[44], par[45])
-        kap += par[42] * (u1 - u0) / dt / sx  # Kelvin-Voigt carcass damping
-        tal -= par[42] * (v1 - v0) / dt / sy
-        kap = min(max(kap, -par[43]), par[43])
-        tal = min(max(tal, -par[44]), par[44])
-        alp = math.atan(tal)
-        sv = 1.0
-        if vxw < 0.0:
-            sv = -1.0
-        nw = par[57]  # twin wheels: each carries fz / nw at the unit's slips
-        res = mf52_all(tp, fz / nw, kap, alp, 0.0, abs(vxw))
-        ftx = nw * res[0]
-        fty = nw * res[1]
-        mz = nw * sv * res[2] * par[55]
-        # driving resistance (powertrain model): this wheel's load share of m (k0 + k1 |v|) at
-        # its rolling speed omega re, against the wheel speed with a linearly smoothed sign
-        vwh = omega * re
-        sgn = min(max(vwh / par[47], -1.0), 1.0)
-        my = -sgn * max(fz, 0.0) / par[3] * (par[58] + par[59] * abs(vwh)) * re
-        st[b + 4] = u1
-        st[b + 5] = v1
-        st[b + 11] = my
-        if fz > 0.0:
-            st[b + 6] = res[7]
-            st[b + 7] = res[8]
-            st[b + 8] = res[9]
-            st[b + 9] = nw * res[6]
-            st[b + 10] = res[10]
-        mux = st[b + 10]
+        re = st[w + WHEEL.re_m]  # the effective radius of the last step (the tyre updates it)
+        omega = st[w + WHEEL.omega_radps]
+        ftx, fty, mz, kap, alp = tyre_forces(par, tp, st, w, fz, vxw, vyw, dt)
+        my = resistance_torque(par, fz, omega * re, re)
+        st[w + WHEEL.resist_nm] = my
+        mux = st[w + WHEEL.mux]
         if fz > 0.0 and mux > 0.0:
             mu_use = math.hypot(ftx, fty) / (mux * fz)
         else:
             mu_use = 0.0
-        # ---- bore torque (standstill), fading with the rolling speed
-        wsr = drate + r  # yaw rate of the wheel unit relative to the ground
-        fade = max(0.0, 1.0 - abs(vxw) / par[54])
-        mb = 0.0
-        if fz > 0.0 and fade > 0.0:
-            q = wsr / par[53]
-            mb = -(2.0 / 3.0) * mux * fz * par[52] * fade * q / math.sqrt(1.0 + q * q)
-        # ---- steering drive (position control)
-        tst = steering_torque(par, dref - delta, drate)
+        # ---- bore torque (standstill) and steering drive (position control)
+        drate = st[w + WHEEL.delta_rate_radps]
+        mb = bore_torque(par, fz, mux, vxw, drate + r)  # the unit's yaw rate relative to the ground
+        tst = steering_torque(par, PAR.steering, dref - delta, drate)
         steer_react += tst
         # ---- forces to P
         fpx = cd * ftx - sd * fty
@@ -364,92 +488,87 @@ def platform_step(par, tp, st, ref, dt, out):  # pragma: no cover - jitted
         fsum_x += fpx
         fsum_y += fpy
         msum += wx * fpy - wy * fpx
-        # ---- wheel-unit states (semi-implicit Euler; torque lag exact)
-        tact = st[b + 3]
-        domega = (tact - ftx * re + my) / par[32]
-        st[b + 2] = omega + domega * dt
-        if par[33] > 0.0:
-            st[b + 3] = tcmd + (tact - tcmd) * math.exp(-dt / par[33])
-        else:
-            st[b + 3] = tcmd
-        o = NB + NW * i
-        out[o + 0] = fz
-        out[o + 1] = ftx
-        out[o + 2] = fty
-        out[o + 3] = mz
-        out[o + 4] = kap
-        out[o + 5] = alp
-        out[o + 8] = dref
-        out[o + 9] = tst
-        out[o + 11] = tact
-        out[o + 12] = tcmd
-        out[o + 13] = mu_use
-        out[o + 14] = mu_dem
-        out[o + 15] = my
-        # steering acceleration needs the platform's yaw acceleration: stash the torques
-        out[o + 6] = tst + mz + mb  # temporarily: total torque on the wheel unit
+        # ---- wheel spin and drive torque lag
+        tact = wheel_spin_step(par, st, w, ftx, re, my, tcmd, dt)
+        work[WORK.unit_torque_nm + i] = tst + mz + mb
+        out[o + WHEEL_OUT.fz_n] = fz
+        out[o + WHEEL_OUT.fx_n] = ftx
+        out[o + WHEEL_OUT.fy_n] = fty
+        out[o + WHEEL_OUT.mz_nm] = mz
+        out[o + WHEEL_OUT.kappa] = kap
+        out[o + WHEEL_OUT.alpha_rad] = alp
+        out[o + WHEEL_OUT.delta_ref_rad] = dref
+        out[o + WHEEL_OUT.steer_torque_nm] = tst
+        out[o + WHEEL_OUT.torque_nm] = tact
+        out[o + WHEEL_OUT.torque_cmd_nm] = tcmd
+        out[o + WHEEL_OUT.mu_use] = mu_use
+        out[o + WHEEL_OUT.mu_dem] = mu_dem
+        out[o + WHEEL_OUT.resist_nm] = my
     # ---------------- body
     aex = (c * fsum_x - s * fsum_y) / m
     aey = (s * fsum_x + c * fsum_y) / m
-    rdot = (msum - steer_react) / jz
+    rdot = (msum - steer_react) / par[PAR.yaw_inertia_kgm2]
+    js = par[PAR.steering + STEER.inertia_kgm2]
     for i in range(3):
-        b = 10 + 13 * i
-        o = NB + NW * i
-        dacc = out[o + 6] / par[26] - rdot
-        st[b + 1] += dacc * dt
-        st[b] += st[b + 1] * dt
-        out[o + 6] = st[b]
-        out[o + 7] = st[b + 1]
-        out[o + 10] = st[b + 2]
-    st[3] = vex + aex * dt
-    st[4] = vey + aey * dt
-    st[5] = r + rdot * dt
-    st[0] += st[3] * dt
-    st[1] += st[4] * dt
-    st[2] = psi + st[5] * dt
+        w = STATE.wheels + WHEEL.size * i
+        o = OUT.wheels + WHEEL_OUT.size * i
+        dacc = work[WORK.unit_torque_nm + i] / js - rdot  # steering acceleration relative to P
+        st[w + WHEEL.delta_rate_radps] += dacc * dt
+        st[w + WHEEL.delta_rad] += st[w + WHEEL.delta_rate_radps] * dt
+        out[o + WHEEL_OUT.delta_rad] = st[w + WHEEL.delta_rad]
+        out[o + WHEEL_OUT.delta_rate_radps] = st[w + WHEEL.delta_rate_radps]
+        out[o + WHEEL_OUT.omega_radps] = st[w + WHEEL.omega_radps]
+    st[STATE.v_x_mps] = vex + aex * dt
+    st[STATE.v_y_mps] = vey + aey * dt
+    st[STATE.yaw_rate_radps] = r + rdot * dt
+    st[STATE.x_m] += st[STATE.v_x_mps] * dt
+    st[STATE.y_m] += st[STATE.v_y_mps] * dt
+    st[STATE.psi_rad] = psi + st[STATE.yaw_rate_radps] * dt
     apx_act = fsum_x / m
     apy_act = fsum_y / m
-    st[6] = apx_act
-    st[7] = apy_act
-    st[8] = rdot
+    st[STATE.a_x_mps2] = apx_act
+    st[STATE.a_y_mps2] = apy_act
+    st[STATE.yaw_acc_radps2] = rdot
     # specific force at the head (planar): a + rdot e_z x h - r^2 h (yaw rate after the step,
     # as recorded)
-    hx = par[50]
-    hy = par[51]
-    r = st[5]
-    out[0] = st[0]
-    out[1] = st[1]
-    out[2] = st[2]
-    out[3] = st[3]
-    out[4] = st[4]
-    out[5] = st[5]
-    out[6] = rdot
-    out[7] = aex
-    out[8] = aey
-    out[9] = c * st[3] + s * st[4]
-    out[10] = -s * st[3] + c * st[4]
-    out[11] = apx_act
-    out[12] = apy_act
-    out[13] = apx_act - rdot * hy - r * r * hx
-    out[14] = apy_act + rdot * hx - r * r * hy
-    out[15] = apx
-    out[16] = apy
-    out[17] = rdd
-    out[18] = beyond
-    out[19] = lift
+    hx = par[PAR.head_x_m]
+    hy = par[PAR.head_y_m]
+    r = st[STATE.yaw_rate_radps]
+    out[OUT.x_m] = st[STATE.x_m]
+    out[OUT.y_m] = st[STATE.y_m]
+    out[OUT.psi_rad] = st[STATE.psi_rad]
+    out[OUT.v_x_mps] = st[STATE.v_x_mps]
+    out[OUT.v_y_mps] = st[STATE.v_y_mps]
+    out[OUT.yaw_rate_radps] = r
+    out[OUT.yaw_acc_radps2] = rdot
+    out[OUT.a_e_x_mps2] = aex
+    out[OUT.a_e_y_mps2] = aey
+    out[OUT.v_p_x_mps] = c * st[STATE.v_x_mps] + s * st[STATE.v_y_mps]
+    out[OUT.v_p_y_mps] = -s * st[STATE.v_x_mps] + c * st[STATE.v_y_mps]
+    out[OUT.a_x_mps2] = apx_act
+    out[OUT.a_y_mps2] = apy_act
+    out[OUT.f_head_x_mps2] = apx_act - rdot * hy - r * r * hx
+    out[OUT.f_head_y_mps2] = apy_act + rdot * hx - r * r * hy
+    out[OUT.a_dem_x_mps2] = apx
+    out[OUT.a_dem_y_mps2] = apy
+    out[OUT.yaw_acc_dem_radps2] = rdd
+    out[OUT.beyond_friction] = beyond
+    out[OUT.lift_off] = lift
     return 0
 
 
 @njit(cache=True)
-def platform_run(par, tp, st, ref, dt, every, out):  # pragma: no cover - jitted
-    """Run :func:`platform_step` over every row of ``ref`` (n, N_REF); store every ``every``-th
-    output row in ``out`` (n // every, N_OUT). ``st`` is advanced in place."""
-    row = np.empty(N_OUT)
+def platform_run(par, tp, st, ref, dt, every, first, out):  # pragma: no cover - jitted
+    """Run :func:`platform_step` over every row of ``ref`` (n, REF.size); store the output of every
+    step whose count (from the initial state, ``first`` steps done before this call) is a multiple
+    of ``every`` in ``out`` (rows as needed). ``st`` is advanced in place; returns the rows stored."""
+    row = np.empty(OUT.size)
+    work = np.empty(WORK.size)
     n = ref.shape[0]
     j = 0
     for k in range(n):
-        platform_step(par, tp, st, ref[k], dt, row)
-        if (k + 1) % every == 0 and j < out.shape[0]:
+        platform_step(par, tp, st, ref[k], dt, row, work)
+        if (first + k + 1) % every == 0 and j < out.shape[0]:
             out[j, :] = row
             j += 1
     return j

@@ -15,8 +15,8 @@ import numpy as np
 from wmds._errors import ParameterError
 from wmds._signals import Signals
 from wmds.design import G, Design
+from wmds.platform import WheelDrive
 from wmds.powertrain._accumulator import Accumulator, AccumulatorResult, simulate_accumulator
-from wmds.platform import wheel_inertia_kgm2
 from wmds.powertrain._efficiency import EfficiencyMap
 
 _J_TO_KWH = 1.0 / 3.6e6
@@ -36,7 +36,7 @@ class PowertrainParams:
     wheel_inertia_kgm2 : float or None, kg m^2
         Rotational inertia reduced to the wheel, for the split of the hub power [chosen None:
         the one the platform run used, ``platform.summary["wheel_inertia_kgm2"]``, else
-        :func:`wmds.platform.wheel_inertia_kgm2`].
+        :class:`wmds.platform.WheelDrive`'s ``inertia_kgm2``].
     soc_empty : float
         State of charge counted as empty for the run time [chosen 0: full to empty, as the
         criterion asks; a real pack would keep a reserve].
@@ -155,7 +155,7 @@ def evaluate_energy(design: Design, platform, *, mca=None, params: PowertrainPar
     emap = params.efficiency_map or EfficiencyMap.for_design(design)
     jw = params.wheel_inertia_kgm2
     if jw is None:
-        jw = getattr(platform, "summary", {}).get("wheel_inertia_kgm2") or wheel_inertia_kgm2(design)
+        jw = getattr(platform, "summary", {}).get("wheel_inertia_kgm2") or WheelDrive.from_design(design).inertia_kgm2
     p_idle = design.powertrain.controller_loss_w  # drive controller in operation: no efficiency, booked apart
     js = design.wheel_unit.steering.inertia_kgm2
     wpos = design.platform.wheel_positions_m()

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +31,7 @@ import numpy as np
 from wmds._errors import InputFileError, ParameterError
 from wmds.design import Design
 from wmds.powertrain._efficiency import EfficiencyMap, MotorLossModel
+from wmds.powertrain._energy import holding_coefficients
 
 LOG_COLUMNS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "coasting": (("t_s", "v_mps"), ("coast",)),
@@ -73,11 +75,10 @@ def read_log(path: str | Path, experiment: str) -> dict[str, np.ndarray]:
 
 def rotating_mass_kg(design: Design, wheel_inertia_kgm2: float | None = None, radius_m: float | None = None) -> float:
     """Mass equivalent of the three wheels' rotational inertia, 3 J_w / R^2, kg (default J_w:
-    the platform's, :func:`wmds.platform.wheel_inertia_kgm2`; default R: the design's tyre
-    radius)."""
-    from wmds.platform import wheel_inertia_kgm2 as platform_wheel_inertia
+    the platform's, :class:`wmds.platform.WheelDrive`; default R: the design's tyre radius)."""
+    from wmds.platform import WheelDrive
 
-    jw = platform_wheel_inertia(design) if wheel_inertia_kgm2 is None else wheel_inertia_kgm2
+    jw = WheelDrive.from_design(design).inertia_kgm2 if wheel_inertia_kgm2 is None else wheel_inertia_kgm2
     r = design.wheel_unit.tyre.radius_m if radius_m is None else radius_m
     return 3.0 * jw / r ** 2
 
@@ -162,39 +163,30 @@ def run_holding(design: Design, *, lever_m: float = 0.3, force_steps_n: tuple[fl
                 loss: MotorLossModel | None = None) -> dict[str, np.ndarray]:
     """Holding-torque test on the virtual prototype's steering drive.
 
-    The wheel unit is lifted (no tyre moments); its position loop (``_kernels.steering_torque``)
-    holds delta = 0 while an external tangential force F at lever ``lever_m`` [chosen 0.3 m] is
-    raised step-wise (default 0 ... 80 % of the drive's torque limit in 9 steps). The electric
-    power of the steering drive is the loss model's (motor side: T / i_s, w i_s), plus optional
-    Gaussian measurement noise. Returns ``t_s``, ``force_n``, ``torque_nm`` (drive torque at the
-    axis, opposing the external one), ``p_el_w``, ``delta_rad``.
+    The wheel unit is lifted (no tyre moments); its steering drive (the rig of
+    :class:`wmds.platform.SteeringDrive`) holds delta = 0 while an external tangential force F at
+    lever ``lever_m`` [chosen 0.3 m] is raised step-wise (default 0 ... 80 % of the drive's torque
+    limit in 9 steps). The electric power of the steering drive is the loss model's (motor side:
+    T / i_s, w i_s), plus optional Gaussian measurement noise. Returns ``t_s``, ``force_n``,
+    ``torque_nm`` (drive torque at the axis, opposing the external one), ``p_el_w``, ``delta_rad``.
     """
-    from wmds.platform import PlatformParams
-    from wmds.platform import _kernels as PK
-    from wmds.platform._dynamics import pack_parameters
-    from wmds.tyre import MagicFormula
+    from wmds.platform import SteeringDrive
 
-    par = pack_parameters(design, MagicFormula.for_tyre(design.wheel_unit.tyre), PlatformParams(), dt_s)
-    t_max = par[PK.PAR["steer_inertia"]] * par[PK.PAR["steer_acc_max"]]
+    drive = SteeringDrive.from_design(design)
     if force_steps_n is None:
-        force_steps_n = tuple(np.linspace(0.0, 0.8 * t_max / lever_m, 9))
+        force_steps_n = tuple(np.linspace(0.0, 0.8 * drive.torque_max_nm / lever_m, 9))
     loss = loss or MotorLossModel.from_design(design)
     i_s = design.wheel_unit.steering.gear_ratio
-    js = par[PK.PAR["steer_inertia"]]
     n_step = int(round(step_s / dt_s))
     n = n_step * len(force_steps_n)
     force = np.repeat(np.asarray(force_steps_n, float), n_step)
-    d, rate = 0.0, 0.0
-    torque, delta, p_mech_rate = np.empty(n), np.empty(n), np.empty(n)
-    for k in range(n):
-        tm = PK.steering_torque(par, -d, rate)
-        rate += (tm + force[k] * lever_m) / js * dt_s
-        d += rate * dt_s
-        torque[k], delta[k], p_mech_rate[k] = tm, d, rate
+    t = np.arange(1, n + 1) * dt_s
+    rig = drive.simulate(t, {"delta_ref_rad": np.zeros(n), "external_torque_nm": force * lever_m}, dt_s=dt_s)
+    torque, delta, p_mech_rate = rig["torque_nm"], rig["delta_rad"], rig["delta_rate_radps"]
     p_el = loss.electric_power_w(p_mech_rate * i_s, torque / i_s)
     if noise_w > 0:
         p_el = p_el + np.random.default_rng(seed).normal(0.0, noise_w, n)
-    return {"t_s": np.arange(1, n + 1) * dt_s, "force_n": force, "torque_nm": torque, "p_el_w": p_el,
+    return {"t_s": t, "force_n": force, "torque_nm": torque, "p_el_w": p_el,
             "delta_rad": delta}
 
 
@@ -315,3 +307,66 @@ def identify_efficiency_map(log: dict[str, np.ndarray], speed_radps, torque_nm, 
         k = np.argmin((known[:, 0] - a) ** 2 + (known[:, 1] - b) ** 2)
         eta[a, b] = eta[tuple(known[k])]
     return EfficiencyMap(s_ax, t_ax, eta), identified
+
+
+# ----------------------------------------------------------------------------- one experiment, end to end
+EXPERIMENTS = ("coasting", "holding", "acceleration")
+"""The identification experiments of :func:`identify_experiment`."""
+
+
+def identify_experiment(design: Design, experiment: str, *, file: str | os.PathLike | None = None,
+                        virtual: bool = False, map_out: str | os.PathLike | None = None) -> dict:
+    """Run one identification experiment of the feasibility thesis on a measured log (``file``) or
+    on the virtual prototype (``virtual``), and identify its parameters; a JSON-ready dict.
+
+    ``experiment``: ``"coasting"`` (driving resistance k0, k1; :func:`identify_coasting`),
+    ``"holding"`` (steering holding power p2, p1, p0; :func:`identify_holding`) or
+    ``"acceleration"`` (efficiency map; :func:`identify_efficiency_map`, written as CSV to
+    ``map_out`` if given). With ``virtual`` the design's true values come along (``true_*``).
+
+    Raises
+    ------
+    ParameterError
+        Unknown experiment, or neither or both of ``file`` and ``virtual``.
+    InputFileError
+        A log that cannot be read.
+    """
+
+    if experiment not in EXPERIMENTS:
+        raise ParameterError(f"--experiment {experiment!r}: choose one of {', '.join(EXPERIMENTS)}")
+    if (file is None) == (not virtual):
+        raise ParameterError("give either a measured CSV FILE or --virtual (simulate the experiment)")
+    log = read_log(Path(file), experiment) if file is not None else None
+    source = str(file) if file is not None else f"virtual prototype ({design.name})"
+    pt = design.powertrain
+    res: dict = {"experiment": experiment, "source": source, "design": design.name}
+    if experiment == "coasting":
+        log = log if log is not None else run_coasting(design)
+        m_rot = virtual_rotating_mass_kg(design) if virtual else rotating_mass_kg(design)
+        fit = identify_coasting(log, mass_kg=design.platform.mass_kg, rotating_mass_kg=m_rot)
+        res.update(fit)
+        if virtual:
+            res["true_k0_mps2"], res["true_k1_per_s"] = pt.resistance_k0_mps2, pt.resistance_k1_per_s
+    elif experiment == "holding":
+        log = log if log is not None else run_holding(design)
+        res.update(identify_holding(log))
+        if virtual:
+            res["true_p2_w_per_nm2"], res["true_p1_w_per_nm"], res["true_p0_w"] = holding_coefficients(design)
+    else:
+        log = log if log is not None else run_acceleration(design)
+        # the grid of the design's loss-model map (for --virtual also the reference: the loss model is the truth)
+        grid = EfficiencyMap.for_design(design.model_copy(
+            update={"powertrain": pt.model_copy(update={"efficiency_map": "loss-model"})}))
+        # the controller's idle power is booked apart from the map (no efficiency): subtract it
+        emap, ok = identify_efficiency_map(log, grid.speed_radps, grid.torque_nm, idle_w=pt.controller_loss_w)
+        res.update({"grid_points": int(ok.size), "identified_points": int(ok.sum()),
+                    "speed_radps": emap.speed_radps.tolist(), "torque_nm": emap.torque_nm.tolist(),
+                    "efficiency": emap.efficiency.tolist(), "identified": ok.tolist(),
+                    "max_efficiency": float(emap.efficiency[ok].max())})
+        if virtual:
+            err = np.abs(emap.efficiency - grid.efficiency)[ok & (grid.torque_nm[None, :] >= 0.05 * grid.torque_nm[-1])]
+            res["max_abs_error_vs_loss_model_map_above_5pct_torque"] = float(err.max()) if err.size else None
+        if map_out is not None:
+            emap.write_csv(map_out)
+            res["map_file"] = str(map_out)
+    return res

@@ -164,26 +164,27 @@ def wheel_units(run):
     return fig
 
 
-def acceptable_roughness_vs_scale(grid: dict):
+def acceptable_roughness_vs_scale(grid):
     """Acceptable roughness coefficient against the scaling factor, one curve per exceedance
-    (median over seeds, the band their range), with the ISO 8608 class limits and asphalt."""
+    (median over seeds, the band their range), with the ISO 8608 class limits and asphalt.
+    ``grid``: a :class:`wmds.studies.AcceptableSurfaceGrid`."""
     fig, ax = plt.subplots(figsize=(7.0, 4.4))
-    rows = grid["rows"]
-    for k, e in enumerate(grid["exceedances"]):
-        sel = [r for r in rows if r["exceedance"] == e]
-        s = np.array([r["scale"] for r in sel])
-        med = np.array([r["roughness_coefficient_m3"] for r in sel]) * 1e6
-        lo = np.array([r["roughness_coefficient_m3_range"][0] for r in sel]) * 1e6
-        hi = np.array([r["roughness_coefficient_m3_range"][1] for r in sel]) * 1e6
+    rows = grid.rows
+    for k, e in enumerate(grid.exceedances):
+        sel = [r for r in rows if r.exceedance == e]
+        s = np.array([r.scale for r in sel])
+        med = np.array([r.roughness_coefficient_m3 for r in sel]) * 1e6
+        lo = np.array([r.roughness_coefficient_m3_range[0] for r in sel]) * 1e6
+        hi = np.array([r.roughness_coefficient_m3_range[1] for r in sel]) * 1e6
         ax.semilogy(s, med, "o-", color=f"C{k}", label=f"exceedance {e:.0%}")
         ax.fill_between(s, lo, hi, color=f"C{k}", alpha=0.2, lw=0)
-    ax.axhline(grid["asphalt_roughness_coefficient_m3"] * 1e6, color="0.3", ls="--", lw=1,
+    ax.axhline(grid.asphalt_roughness_coefficient_m3 * 1e6, color="0.3", ls="--", lw=1,
                label="asphalt (2 mm depth gauge)")
-    ax.axhline(surface.class_roughness("A", "upper", waviness=grid.get("waviness", 2.0)) * 1e6, color="0.6", ls=":", lw=1,
+    ax.axhline(surface.class_roughness("A", "upper", waviness=grid.waviness) * 1e6, color="0.6", ls=":", lw=1,
                label="ISO 8608 class A/B limit")
     ax.set_xlabel("motion scaling factor s")
     ax.set_ylabel("acceptable roughness coefficient, cm³")
-    ax.set_title(f"{grid['design']}: acceptable floor ({grid['tire']} tyre)")
+    ax.set_title(f"{grid.design}: acceptable floor ({grid.tyre} tyre)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -217,13 +218,14 @@ def vertical_overview(t_s: np.ndarray, a_v: np.ndarray, threshold: float, psd: d
     return fig
 
 
-def acceptable_floor_bars(by_exceedance: list[dict], asphalt_phi_m3: float, floor_phi_m3: float):
-    """Acceptable roughness per allowed exceedance beside asphalt and the report's default floor."""
+def acceptable_floor_bars(by_exceedance, asphalt_phi_m3: float, floor_phi_m3: float):
+    """Acceptable roughness per allowed exceedance (a sequence of
+    :class:`wmds.studies.ExceedanceSummary`) beside asphalt and the report's default floor."""
     fig, ax = plt.subplots(figsize=(7.0, 3.6))
-    labels = [f"acceptable,\n{r['exceedance']:.0%} above" for r in by_exceedance] + ["default floor", "asphalt\n(2 mm)"]
-    values = [r["roughness_coefficient_m3"] for r in by_exceedance] + [floor_phi_m3, asphalt_phi_m3]
-    lo = [r["roughness_coefficient_m3"] - r["roughness_coefficient_m3_range"][0] for r in by_exceedance] + [0, 0]
-    hi = [r["roughness_coefficient_m3_range"][1] - r["roughness_coefficient_m3"] for r in by_exceedance] + [0, 0]
+    labels = [f"acceptable,\n{r.exceedance:.0%} above" for r in by_exceedance] + ["default floor", "asphalt\n(2 mm)"]
+    values = [r.roughness_coefficient_m3 for r in by_exceedance] + [floor_phi_m3, asphalt_phi_m3]
+    lo = [r.roughness_coefficient_m3 - r.roughness_coefficient_m3_range[0] for r in by_exceedance] + [0, 0]
+    hi = [r.roughness_coefficient_m3_range[1] - r.roughness_coefficient_m3 for r in by_exceedance] + [0, 0]
     colors = ["C0"] * len(by_exceedance) + ["0.5", "0.3"]
     x = np.arange(len(values))
     ax.bar(x, np.array(values) * 1e6, color=colors, yerr=np.array([lo, hi]) * 1e6, capsize=3)

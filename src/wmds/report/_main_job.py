@@ -6,7 +6,6 @@ import json
 import math
 import time
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -16,19 +15,31 @@ from wmds._io import atomic_write_text, json_default
 from wmds.design import Design, load_design, preset_names
 from wmds.report import _figures as figures
 from wmds.report._html import Section, Table, figure_from_matplotlib, write_report
+from wmds.report._summary import (
+    MainJobAcceptable,
+    MainJobDepthGauge,
+    MainJobEnergy,
+    MainJobFloor,
+    MainJobHorizontal,
+    MainJobLatency,
+    MainJobPerception,
+    MainJobSummary,
+    MainJobVertical,
+)
 from wmds.scenario import scenario_stats, urban_parcours
 from wmds.studies import (
     ASPHALT_DEPTH_GAUGE_M,
     DEFAULT_FLOOR_ROUGHNESS_M3,
+    SESSION_H_DEFAULT,
     AcceptableSurfaceParams,
     acceptable_surface,
     floor_excitation,
     floor_overview,
     horizontal_run,
     running_total_vibration,
+    vertical_params,
     vertical_response,
 )
-from wmds.studies._acceptable import vertical_params
 from wmds.vertical import modes
 
 #: The urban drive of the report's horizontal section [chosen]: short enough for a quick run.
@@ -65,26 +76,26 @@ def _design_section(design: Design) -> Section:
     )
 
 
-def _floor_sections(ov, asphalt_phi: float) -> tuple[Section, dict[str, Any]]:
+def _floor_sections(ov, asphalt_phi: float) -> tuple[Section, MainJobFloor]:
     windows = ov.depth_gauge_windows_m
     rel = ov.relation
     predicted = float(rel.depth_gauge(ov.roughness_coefficient_m3))
     est_class = surface.iso8608_class(ov.estimated_roughness_m3, 2.0)
-    data = {
-        "roughness_coefficient_m3": ov.roughness_coefficient_m3,
-        "waviness": ov.waviness,
-        "iso8608_class": ov.iso8608_class,
-        "seed": ov.seed,
-        "estimated_roughness_coefficient_m3": ov.estimated_roughness_m3,
-        "estimated_waviness": ov.estimated_waviness,
-        "estimated_iso8608_class": est_class,
-        "cut_roughness_coefficients_m3": ov.cut_roughness_m3.tolist(),
-        "cut_directions_deg": ov.cut_directions_deg.tolist(),
-        "depth_gauge_4m_mean_m": float(np.mean(windows)),
-        "depth_gauge_4m_p95_m": float(np.quantile(windows, 0.95)),
-        "depth_gauge_4m_max_m": float(np.max(windows)),
-        "depth_gauge_4m_predicted_mean_m": predicted,
-    }
+    data = MainJobFloor(
+        roughness_coefficient_m3=ov.roughness_coefficient_m3,
+        waviness=ov.waviness,
+        iso8608_class=ov.iso8608_class,
+        seed=ov.seed,
+        estimated_roughness_coefficient_m3=ov.estimated_roughness_m3,
+        estimated_waviness=ov.estimated_waviness,
+        estimated_iso8608_class=est_class,
+        cut_roughness_coefficients_m3=tuple(ov.cut_roughness_m3.tolist()),
+        cut_directions_deg=tuple(ov.cut_directions_deg.tolist()),
+        depth_gauge_4m_mean_m=float(np.mean(windows)),
+        depth_gauge_4m_p95_m=float(np.quantile(windows, 0.95)),
+        depth_gauge_4m_max_m=float(np.max(windows)),
+        depth_gauge_4m_predicted_mean_m=predicted,
+    )
     rows = [
         [f"{d:g} deg", f"{phi * 1e6:.3g}", f"{a.waviness:.3g}", surface.iso8608_class(phi, 2.0)]
         for d, phi, a in zip(ov.cut_directions_deg, ov.cut_roughness_m3, ov.cut_analyses)
@@ -95,7 +106,7 @@ def _floor_sections(ov, asphalt_phi: float) -> tuple[Section, dict[str, Any]]:
             f"Default floor: roughness coefficient {ov.roughness_coefficient_m3 * 1e6:.3g} cm^3 (class "
             f"{ov.iso8608_class}); estimated from {len(rows)} straight cuts through the generated 2-D floor: "
             f"{ov.estimated_roughness_m3 * 1e6:.3g} cm^3, waviness {ov.estimated_waviness:.3g} (class {est_class}); "
-            f"mean depth gauge over 4 m {data['depth_gauge_4m_mean_m'] * 1e3:.2f} mm "
+            f"mean depth gauge over 4 m {data.depth_gauge_4m_mean_m * 1e3:.2f} mm "
             f"(relation: {predicted * 1e3:.2f} mm)."
         ),
         paragraphs=[
@@ -127,26 +138,26 @@ def _horizontal_section(design: Design, seed: int):
     run = horizontal_run(design, motion, scale=HORIZONTAL_SCALE, record_every=10)
     s = run.summary
     stats = scenario_stats(motion)
-    viol = s["threshold_violations"]
+    viol = s.threshold_violations
     verdict = (
         f"{HORIZONTAL_MINUTES:g} min of the synthetic urban parcours (seed {seed}) at scale {HORIZONTAL_SCALE:g}: "
         f"perceived horizontal specific force tracks the scaled demand with an r.m.s. error of "
-        f"{s['tracking_rms_mps2']:.3f} m/s^2 (the kinematic MCA alone: {s['mca_tracking_rms_mps2']:.3f}); "
-        f"largest friction use {s['max_friction_utilisation']:.2f}; top speed {s['max_speed_mps']:.2f} m/s; "
-        f"farthest {s['max_distance_from_origin_m']:.1f} m from the origin"
-        + (" - the platform LEFT the driving area." if s["left_driving_area"] else " (inside the driving area).")
+        f"{s.tracking_rms_mps2:.3f} m/s^2 (the kinematic MCA alone: {s.mca_tracking_rms_mps2:.3f}); "
+        f"largest friction use {s.max_friction_utilisation:.2f}; top speed {s.max_speed_mps:.2f} m/s; "
+        f"farthest {s.max_distance_from_origin_m:.1f} m from the origin"
+        + (" - the platform LEFT the driving area." if s.left_driving_area else " (inside the driving area).")
     )
     rows = [
         ["virtual car: distance, mean speed, standstill",
          f"{stats['distance_m']:.0f} m, {stats['mean_speed_mps'] * 3.6:.1f} km/h, {100 * stats['standstill_share']:.0f} %"],
-        ["real-time factor of MCA + platform (1 kHz)", f"{s['realtime_factor']:.0f}"],
+        ["real-time factor of MCA + platform (1 kHz)", f"{s.realtime_factor:.0f}"],
         ["tracking r.m.s. (platform / kinematic MCA)",
-         f"{s['tracking_rms_mps2']:.3f} / {s['mca_tracking_rms_mps2']:.3f} m/s^2"],
-        ["largest tilt", f"{math.degrees(s['max_tilt_rad']):.1f} deg"],
+         f"{s.tracking_rms_mps2:.3f} / {s.mca_tracking_rms_mps2:.3f} m/s^2"],
+        ["largest tilt", f"{math.degrees(s.max_tilt_rad):.1f} deg"],
         ["threshold violations (tilt rate, tilt acceleration, washout)",
          f"{viol['tilt_rate']['count']}, {viol['tilt_acceleration']['count']}, {viol['washout_acceleration']['count']}"],
-        ["demand beyond friction, wheel lift-off", f"{s['beyond_friction_s']:.2f} s, {s['lift_off_s']:.2f} s"],
-        ["largest position error against the MCA reference", f"{s['max_position_error_m']:.3f} m"],
+        ["demand beyond friction, wheel lift-off", f"{s.beyond_friction_s:.2f} s, {s.lift_off_s:.2f} s"],
+        ["largest position error against the MCA reference", f"{s.max_position_error_m:.3f} m"],
     ]
     sec = Section(
         "Horizontal dynamics: urban drive",
@@ -167,16 +178,22 @@ def _horizontal_section(design: Design, seed: int):
             figure_from_matplotlib(figures.wheel_units(run), "Friction utilisation and steering angles per wheel"),
         ],
     )
-    data = {k: v for k, v in s.items() if k != "design"}
-    data.update({"minutes": HORIZONTAL_MINUTES, "seed": seed})
+    data = MainJobHorizontal(
+        scale=s.scale, duration_s=s.duration_s, dt_s=s.dt_s, wall_time_s=s.wall_time_s,
+        realtime_factor=s.realtime_factor, tracking_rms_mps2=s.tracking_rms_mps2,
+        mca_tracking_rms_mps2=s.mca_tracking_rms_mps2, max_speed_mps=s.max_speed_mps,
+        max_distance_from_origin_m=s.max_distance_from_origin_m, max_friction_utilisation=s.max_friction_utilisation,
+        left_driving_area=s.left_driving_area, beyond_friction_s=s.beyond_friction_s, lift_off_s=s.lift_off_s,
+        max_position_error_m=s.max_position_error_m, max_tilt_rad=s.max_tilt_rad,
+        threshold_violations=s.threshold_violations, minutes=HORIZONTAL_MINUTES, seed=seed)
     return sec, data, motion, run
 
 
-def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, dict[str, Any]]:
+def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, MainJobVertical]:
     from scipy import signal
 
     params = AcceptableSurfaceParams(disturbance_minutes=REPORT_DISTURBANCE_MINUTES)
-    vp = vertical_params(design, params.tire)
+    vp = vertical_params(design, params.tyre)
     pl = run.platform
     exc = floor_excitation(design, motion.t_s, pl.t_s, pl["x_m"], pl["y_m"], pl["psi_rad"], seed=seed, params=params)
     phi = DEFAULT_FLOOR_ROUGHNESS_M3
@@ -192,23 +209,23 @@ def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, 
     share = float(np.mean(a_v > threshold))
     acc = acceptable_surface(design, exceedance=[0.0, 0.1, 0.5], seeds=VERTICAL_SEEDS, floor_seed0=seed,
                              motion=motion, horizontal=run, params=params)
-    asphalt = acc["asphalt"]
-    zero = acc["by_exceedance"][0]
+    asphalt = acc.asphalt
+    zero = acc.by_exceedance[0]
     verdict = (
         f"On the default floor ({phi * 1e6:g} cm^3, class {surface.iso8608_class(phi)}) the running total vibration "
         f"value at the driver's head reaches {a_v.max():.3g} m/s^2 and is above the {threshold:g} m/s^2 threshold "
         f"{share:.0%} of the time: the driver " + ("feels" if share > 0 else "does not feel")
         + f" the floor. Not to feel it at all ({HORIZONTAL_MINUTES:g}-min drive, s = {HORIZONTAL_SCALE:g}) the floor "
-        f"needs a roughness coefficient of at most {zero['roughness_coefficient_m3'] * 1e6:.3g} cm^3 (depth gauge over "
-        f"4 m {zero['depth_gauge_4m_m'] * 1e3:.3g} mm, class {zero['iso8608_class']}); asphalt (2 mm) is "
-        + ("good enough." if asphalt["acceptable"] else
-           f"{asphalt['roughness_coefficient_m3'] / zero['roughness_coefficient_m3']:.3g} times too rough.")
+        f"needs a roughness coefficient of at most {zero.roughness_coefficient_m3 * 1e6:.3g} cm^3 (depth gauge over "
+        f"4 m {zero.depth_gauge_4m_m * 1e3:.3g} mm, class {zero.iso8608_class}); asphalt (2 mm) is "
+        + ("good enough." if asphalt.acceptable else
+           f"{asphalt.roughness_coefficient_m3 / zero.roughness_coefficient_m3:.3g} times too rough.")
     )
-    rows = [[f"{r['exceedance']:.0%}", f"{r['roughness_coefficient_m3'] * 1e6:.3g}",
-             f"{r['roughness_coefficient_m3_range'][0] * 1e6:.3g} ... {r['roughness_coefficient_m3_range'][1] * 1e6:.3g}",
-             f"{r['depth_gauge_4m_m'] * 1e3:.3g}", r["iso8608_class"]] for r in acc["by_exceedance"]]
-    rows.append(["asphalt", f"{asphalt['roughness_coefficient_m3'] * 1e6:.3g}", "", "2", surface.iso8608_class(
-        asphalt["roughness_coefficient_m3"])])
+    rows = [[f"{r.exceedance:.0%}", f"{r.roughness_coefficient_m3 * 1e6:.3g}",
+             f"{r.roughness_coefficient_m3_range[0] * 1e6:.3g} ... {r.roughness_coefficient_m3_range[1] * 1e6:.3g}",
+             f"{r.depth_gauge_4m_m * 1e3:.3g}", r.iso8608_class] for r in acc.by_exceedance]
+    rows.append(["asphalt", f"{asphalt.roughness_coefficient_m3 * 1e6:.3g}", "", "2", surface.iso8608_class(
+        asphalt.roughness_coefficient_m3)])
     modes_rows = [[m.name, f"{m.frequency_hz:.2f} Hz", f"{m.damping_ratio:.3f}"] for m in modes(vp)]
     sec = Section(
         "Vertical dynamics: the acceptable floor",
@@ -224,38 +241,40 @@ def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, 
             "proper is <code>wmds acceptable-surface --minutes 60 --seeds 5</code> and its <code>--grid</code> "
             "over scaling factors (docs/acceptable-surface.md).",
             f"On the 0 % floor: Weber ratio of floor-induced drive-force variations up to "
-            f"{acc['weber_ratio_max']:.3g} (1-7 m/s^2, isolated wheel at constant torque); static tilt on the "
-            f"tyres under sustained acceleration up to {acc['tilt_deg_max']:.3g} deg, direction error up to "
-            f"{acc['direction_deviation_deg_max']:.3g} deg (JND 6 deg).",
+            f"{acc.weber_ratio_max:.3g} (1-7 m/s^2, isolated wheel at constant torque); static tilt on the "
+            f"tyres under sustained acceleration up to {acc.tilt_deg_max:.3g} deg, direction error up to "
+            f"{acc.direction_deviation_deg_max:.3g} deg (JND 6 deg).",
         ],
-        tables=[Table(f"Acceptable floor (s = {acc['scale']:g})", ["allowed time above threshold", "roughness, cm^3 (median)",
+        tables=[Table(f"Acceptable floor (s = {acc.scale:g})", ["allowed time above threshold", "roughness, cm^3 (median)",
                                                      "range, cm^3", "depth gauge 4 m, mm", "ISO 8608 class"], rows),
                 Table("Modes of the linearised model", ["mode", "natural frequency", "damping ratio"], modes_rows)],
         figures=[
             figure_from_matplotlib(figures.vertical_overview(exc.t_s, a_v, threshold, psd),
                                    "Running total vibration value at the head on the default floor; weighted PSDs"),
-            figure_from_matplotlib(figures.acceptable_floor_bars(acc["by_exceedance"],
-                                                                 asphalt["roughness_coefficient_m3"], phi),
+            figure_from_matplotlib(figures.acceptable_floor_bars(acc.by_exceedance,
+                                                                 asphalt.roughness_coefficient_m3, phi),
                                    "Acceptable roughness beside the default floor and asphalt"),
         ],
     )
-    data = {
-        "default_floor_roughness_coefficient_m3": phi,
-        "a_v_max_mps2": float(a_v.max()),
-        "share_above_threshold": share,
-        "threshold_mps2": threshold,
-        "acceptable": {k: acc[k] for k in ("roughness_coefficient_m3", "roughness_coefficient_m3_range",
-                                           "depth_gauge_4m_m", "iso8608_class", "exceedance_share", "weber_ratio_max",
-                                           "tilt_deg_max", "direction_deviation_deg_max", "by_exceedance", "asphalt",
-                                           "scale", "minutes")},
-    }
+    data = MainJobVertical(
+        default_floor_roughness_coefficient_m3=phi,
+        a_v_max_mps2=float(a_v.max()),
+        share_above_threshold=share,
+        threshold_mps2=threshold,
+        acceptable=MainJobAcceptable(
+            roughness_coefficient_m3=acc.roughness_coefficient_m3,
+            roughness_coefficient_m3_range=acc.roughness_coefficient_m3_range,
+            depth_gauge_4m_m=acc.depth_gauge_4m_m, iso8608_class=acc.iso8608_class,
+            exceedance_share=acc.exceedance_share, weber_ratio_max=acc.weber_ratio_max,
+            tilt_deg_max=acc.tilt_deg_max, direction_deviation_deg_max=acc.direction_deviation_deg_max,
+            by_exceedance=acc.by_exceedance, asphalt=acc.asphalt, scale=acc.scale, minutes=acc.minutes),
+    )
     return sec, data
 
 
-def _energy_section(design: Design, run) -> tuple[Section, dict[str, Any]]:
+def _energy_section(design: Design, run) -> tuple[Section, MainJobEnergy]:
     from wmds.powertrain import evaluate_energy
     from wmds.report._figures_power import energy_figure
-    from wmds.studies._energy import SESSION_H_DEFAULT
 
     energy = evaluate_energy(design, run.platform, mca=run.mca)
     s = energy.summary
@@ -287,41 +306,42 @@ def _energy_section(design: Design, run) -> tuple[Section, dict[str, Any]]:
         tables=[Table("Energy by consumer, kWh", ["consumer", "energy"], rows)],
         figures=[figure_from_matplotlib(energy_figure(energy), "Power over time, energy by consumer, state of charge")],
     )
-    keys = ("energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "min_soc", "run_time_h",
-            "energy_by_consumer_kwh", "recuperated_kwh", "losses_kwh")
-    data = {k: s[k] for k in keys}
-    data.update({"session_h": SESSION_H_DEFAULT, "scale": HORIZONTAL_SCALE, "minutes": HORIZONTAL_MINUTES})
+    data = MainJobEnergy(
+        energy_kwh=s["energy_kwh"], energy_per_hour_kwh=s["energy_per_hour_kwh"], mean_power_w=s["mean_power_w"],
+        peak_power_w=s["peak_power_w"], min_soc=s["min_soc"], run_time_h=s["run_time_h"],
+        energy_by_consumer_kwh=s["energy_by_consumer_kwh"], recuperated_kwh=s["recuperated_kwh"],
+        losses_kwh=s["losses_kwh"], session_h=SESSION_H_DEFAULT, scale=HORIZONTAL_SCALE, minutes=HORIZONTAL_MINUTES)
     return sec, data
 
 
-def _latency_section(design: Design) -> tuple[Section, dict[str, Any]]:
+def _latency_section(design: Design) -> tuple[Section, MainJobLatency]:
     from wmds.latency import CASE_DESCRIPTIONS, latency_summary_for_report
     from wmds.report._figures_latency import latency_figure
 
     lat = latency_summary_for_report(design)
-    v = lat["verdict"]
-    low = v["lower_limit"]
+    v = lat.verdict
+    low = v.lower_limit
 
     def ms(x: float | None, fmt: str = ".0f", unit: str = " ms") -> str:  # None: a step never reached
         return "not reached" if x is None else f"{x * 1e3:{fmt}}{unit}"
 
     verdict = (
-        f"Worst case {lat['worst_case']} ({CASE_DESCRIPTIONS.get(lat['worst_case'], '')}): IACL_50% "
-        f"{ms(lat['worst_iacl50_s'])} (limit {v['iacl50_limit_s'] * 1e3:.0f} ms, margin "
-        f"{ms(v['iacl50_margin_s'], '+.0f')}), IACL_gain {ms(lat['worst_iaclgain_s'])} (limit "
-        f"{v['iaclgain_limit_s'] * 1e3:.0f} ms, margin {ms(v['iaclgain_margin_s'], '+.0f')}): "
-        + ("passed" if v["pass"] else "FAILED")
-        + f". Lower limit: the fastest cue ({ms(low['fastest_iaclgain_s'])}) "
-        + (f"does not lead the visual cue ({low['visual_latency_s'] * 1e3:.0f} ms)." if low["pass"] else
-           f"leads the visual cue ({low['visual_latency_s'] * 1e3:.0f} ms) by "
-           f"{ms(None if low['margin_s'] is None else -low['margin_s'])}: "
+        f"Worst case {lat.worst_case} ({CASE_DESCRIPTIONS.get(lat.worst_case, '')}): IACL_50% "
+        f"{ms(lat.worst_iacl50_s)} (limit {v.iacl50_limit_s * 1e3:.0f} ms, margin "
+        f"{ms(v.iacl50_margin_s, '+.0f')}), IACL_gain {ms(lat.worst_iaclgain_s)} (limit "
+        f"{v.iaclgain_limit_s * 1e3:.0f} ms, margin {ms(v.iaclgain_margin_s, '+.0f')}): "
+        + ("passed" if v.passed else "FAILED")
+        + f". Lower limit: the fastest cue ({ms(low.fastest_iaclgain_s)}) "
+        + (f"does not lead the visual cue ({low.visual_latency_s * 1e3:.0f} ms)." if low.passed else
+           f"leads the visual cue ({low.visual_latency_s * 1e3:.0f} ms) by "
+           f"{ms(None if low.margin_s is None else -low.margin_s)}: "
            "delay the motion command or speed up the image.")
     )
-    case_rows = [[c, CASE_DESCRIPTIONS.get(c, ""), ms(d["wmds_iacl50_max_s"], unit=""),
-                  ms(d["wmds_iaclgain_max_s"], unit="")] for c, d in lat["per_case"].items()]
-    car_rows = [[r["condition"], ms(r["wmds_iacl50_s"], unit=""),
-                 f"{r['electric_iacl50_s'] * 1e3:.0f} ({r['electric_vehicle']})",
-                 f"{r['combustion_iacl50_s'] * 1e3:.0f} ({r['combustion_vehicle']})"] for r in lat["comparison"]["rows"]]
+    case_rows = [[c, CASE_DESCRIPTIONS.get(c, ""), ms(d.wmds_iacl50_max_s, unit=""),
+                  ms(d.wmds_iaclgain_max_s, unit="")] for c, d in lat.per_case.items()]
+    car_rows = [[r.condition, ms(r.wmds_iacl50_s, unit=""),
+                 f"{r.electric_iacl50_s * 1e3:.0f} ({r.electric_vehicle})",
+                 f"{r.combustion_iacl50_s * 1e3:.0f} ({r.combustion_vehicle})"] for r in lat.comparison.rows]
     sec = Section(
         "Motion-cue latency",
         verdict=verdict,
@@ -329,8 +349,8 @@ def _latency_section(design: Design) -> tuple[Section, dict[str, Any]]:
             "Acceleration steps and 90 deg steering steps of the virtual car on the virtual prototype, the "
             "acceleration at the driver filtered as a measured signal would be (docs/latency.md); the quick "
             f"campaign here, the full one with <code>wmds latency</code>. Time-optimal 90 deg steering step: "
-            f"{lat['steer_90deg_step_s'] * 1e3:.0f} ms (full-scale requirement "
-            f"{lat['steer_90deg_requirement_s'] * 1e3:.0f} ms).",
+            f"{lat.steer_90deg_step_s * 1e3:.0f} ms (full-scale requirement "
+            f"{lat.steer_90deg_requirement_s * 1e3:.0f} ms).",
         ],
         tables=[Table("Worst latency per case, ms", ["case", "condition", "IACL_50%", "IACL_gain"], case_rows),
                 Table("IACL_50% when accelerating, ms", ["initial condition", "WMDS", "electric car", "combustion car"],
@@ -338,11 +358,13 @@ def _latency_section(design: Design) -> tuple[Section, dict[str, Any]]:
         figures=[figure_from_matplotlib(latency_figure(design, lat),
                                         "Worst-case step response with its indicators; the WMDS against cars")],
     )
-    data = {k: lat[k] for k in ("worst_case", "worst_iacl50_s", "worst_iaclgain_s", "steer_90deg_step_s", "verdict")}
+    data = MainJobLatency(worst_case=lat.worst_case, worst_iacl50_s=lat.worst_iacl50_s,
+                          worst_iaclgain_s=lat.worst_iaclgain_s, steer_90deg_step_s=lat.steer_90deg_step_s,
+                          verdict=lat.verdict)
     return sec, data
 
 
-def _perception_section(design: Design) -> tuple[Section, dict[str, Any]]:
+def _perception_section(design: Design) -> tuple[Section, MainJobPerception]:
     th = design.perception
     rows = [
         ["total vibration value (1 s running)", f"{th.vibration_total_mps2:g} m/s^2"],
@@ -369,11 +391,11 @@ def _perception_section(design: Design) -> tuple[Section, dict[str, Any]]:
         ],
         figures=[figure_from_matplotlib(figures.weightings(), "ISO 2631-1 frequency weightings")],
     )
-    data = {**th.model_dump(), "weightings": list(perception.WEIGHTINGS)}
+    data = MainJobPerception(thresholds=th, weightings=tuple(perception.WEIGHTINGS))
     return sec, data
 
 
-def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progress: bool = True) -> dict:
+def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progress: bool = True) -> MainJobSummary:
     """Run the main job and write ``report.html`` and ``summary.json`` into ``out_dir``.
 
     Parameters
@@ -389,8 +411,8 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
 
     Returns
     -------
-    dict
-        The summary written to ``summary.json`` (keys carry units).
+    MainJobSummary
+        Its ``to_dict()`` is what is written to ``summary.json`` (keys carry units).
     """
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
@@ -415,23 +437,23 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         perc_sec, perc_data = _perception_section(design)
         bar.update(task, advance=1, description="wmds run: report")
         sections = [_design_section(design), floor_sec, hor_sec, ver_sec, en_sec, lat_sec, perc_sec]
-        summary = {
-            "wmds_version": __version__,
-            "design": design.name,
-            "floor": floor_data,
-            "depth_gauge_relation": {**ov.relation.to_dict(),
-                                     "asphalt_depth_gauge_m": ASPHALT_DEPTH_GAUGE_M,
-                                     "asphalt_roughness_coefficient_m3": asphalt_phi},
-            "horizontal": hor_data,
-            "vertical": ver_data,
-            "energy": en_data,
-            "latency": lat_data,
-            "perception": perc_data,
-        }
         write_report(out_dir / "report.html", f"wmds report: {design.name}", sections,
                      {"wmds": __version__, "design": design.name, "floor seed": str(seed)})
-        summary["elapsed_s"] = time.perf_counter() - t0
-        atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, default=json_default) + "\n")
+        summary = MainJobSummary(
+            wmds_version=__version__,
+            design=design.name,
+            floor=floor_data,
+            depth_gauge_relation=MainJobDepthGauge(relation=ov.relation, asphalt_depth_gauge_m=ASPHALT_DEPTH_GAUGE_M,
+                                                   asphalt_roughness_coefficient_m3=asphalt_phi),
+            horizontal=hor_data,
+            vertical=ver_data,
+            energy=en_data,
+            latency=lat_data,
+            perception=perc_data,
+            elapsed_s=time.perf_counter() - t0,
+        )
+        atomic_write_text(out_dir / "summary.json",
+                          json.dumps(summary.to_dict(), indent=2, default=json_default) + "\n")
         bar.update(task, advance=1)
     return summary
 

@@ -138,16 +138,50 @@ class SingleTrackParams:
         p = self
         return p.mass_kg * (p.l_r_m / p.c_f_npr - p.l_f_m / p.c_r_npr) / self.wheelbase_m
 
-    def state_matrices(self, speed_mps: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """A, B of x' = A x + B delta, x = (side-slip angle beta rad, yaw rate r rad/s)."""
+    def state_matrices(self, speed_mps: float, *, relaxation_length_m: float | None = None,
+                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """A, B of x' = A x + B delta (road-wheel angle delta, rad).
+
+        Without relaxation x = (side-slip angle beta rad, yaw rate r rad/s). With a relaxation
+        length sigma (m) the axle forces build up over the travelled distance,
+        sigma F_y' = v (c alpha - F_y), and x = (beta, r, F_yf N, F_yr N) with
+        m v (beta' + r) = F_yf + F_yr, J r' = l_f F_yf - l_r F_yr,
+        alpha_f = delta - beta - l_f r / v, alpha_r = -beta + l_r r / v. The steady state is the
+        same.
+        """
         p, v = self, speed_mps
         m, J, lf, lr, cf, cr = p.mass_kg, p.yaw_inertia_kgm2, p.l_f_m, p.l_r_m, p.c_f_npr, p.c_r_npr
+        if relaxation_length_m is None:
+            A = np.array([
+                [-(cf + cr) / (m * v), (cr * lr - cf * lf) / (m * v * v) - 1.0],
+                [(cr * lr - cf * lf) / J, -(cf * lf * lf + cr * lr * lr) / (J * v)],
+            ])
+            B = np.array([cf / (m * v), cf * lf / J])
+            return A, B
+        k = v / relaxation_length_m
         A = np.array([
-            [-(cf + cr) / (m * v), (cr * lr - cf * lf) / (m * v * v) - 1.0],
-            [(cr * lr - cf * lf) / J, -(cf * lf * lf + cr * lr * lr) / (J * v)],
+            [0.0, -1.0, 1.0 / (m * v), 1.0 / (m * v)],
+            [0.0, 0.0, lf / J, -lr / J],
+            [-k * cf, -k * cf * lf / v, -k, 0.0],
+            [-k * cr, k * cr * lr / v, 0.0, -k],
         ])
-        B = np.array([cf / (m * v), cf * lf / J])
+        B = np.array([0.0, 0.0, k * cf, 0.0])
         return A, B
+
+    def response(self, speed_mps: float, dt_s: float, delta_rad: NDArray[np.float64], *,
+                 relaxation_length_m: float | None = None) -> NDArray[np.float64]:
+        """States (n, 2) or (n, 4) of :meth:`state_matrices` from rest under the road-wheel angle
+        ``delta_rad`` sampled at ``dt_s``, discretised exactly (zero-order hold, matrix
+        exponential of the augmented system)."""
+        from scipy.linalg import expm
+
+        A, B = self.state_matrices(speed_mps, relaxation_length_m=relaxation_length_m)
+        ns = A.shape[0]
+        M = np.zeros((ns + 1, ns + 1))
+        M[:ns, :ns] = A * dt_s
+        M[:ns, ns] = B * dt_s
+        E = expm(M)
+        return _kernels.lti_zoh(E[:ns, :ns].copy(), E[:ns, ns].copy(), np.asarray(delta_rad, float), np.zeros(ns))
 
 
 def steering_step(
@@ -168,22 +202,15 @@ def steering_step(
     path ``psi = int r``, ``x, y = int v (cos, sin)(psi + beta)``. Steady state:
     ``r / delta = v / (l + K v^2)``.
     """
-    from scipy.linalg import expm
-
     p = SingleTrackParams() if params is None else params
     v = _positive("speed_mps", speed_mps)
     if not math.isfinite(steering_wheel_angle_rad):
         raise ParameterError("steering_wheel_angle_rad must be finite.")
     t = _time(_positive("duration_s", duration_s), sample_rate_hz)
     dt = t[1] - t[0]
-    A, B = p.state_matrices(v)
-    M = np.zeros((3, 3))
-    M[:2, :2] = A * dt
-    M[:2, 2] = B * dt
-    E = expm(M)
     delta = np.where(t >= _positive("step_time_s", step_time_s, allow_zero=True) - 1e-12,
                      steering_wheel_angle_rad / p.steering_ratio, 0.0)
-    x = _kernels.lti_zoh(E[:2, :2].copy(), E[:2, 2].copy(), delta, np.zeros(2))
+    x = p.response(v, dt, delta)
     beta, r = x[:, 0], x[:, 1]
     alpha_f = delta - beta - p.l_f_m * r / v
     alpha_r = -beta + p.l_r_m * r / v

@@ -11,8 +11,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from wmds._errors import InputFileError, ParameterError
-from wmds._io import atomic_path, check_time_vector, read_table
+from wmds._errors import ChannelError, InputFileError, ParameterError
+from wmds._io import check_time_vector, read_table
+from wmds._signals import Signals
 from wmds.scenario import _filters
 
 #: Channels every motion has, with their units.
@@ -74,11 +75,21 @@ def _as_channel(name: str, x, n: int | None) -> NDArray[np.float64]:
     return a
 
 
-@dataclasses.dataclass(frozen=True, eq=False)
-class VehicleMotion:
-    """Motion of the virtual vehicle, body frame ISO 8855 (x forward, y left, z up).
+def _channel_property(name: str, unit: str) -> property:
+    def get(self: VehicleMotion) -> NDArray[np.float64] | None:
+        return self.channels.get(name)
 
-    Attributes
+    get.__doc__ = f"Channel ``{name}`` ({unit}), read-only; None when the motion does not have it."
+    return property(get)
+
+
+@dataclasses.dataclass(frozen=True, eq=False, init=False, repr=False)
+class VehicleMotion(Signals):
+    """Motion of the virtual vehicle, body frame ISO 8855 (x forward, y left, z up): a
+    :class:`~wmds._signals.Signals` container of the channels :data:`CHANNELS` with attribute
+    access, a manoeuvre log and a source.
+
+    Parameters
     ----------
     t_s : ndarray, shape (n,), s
         Uniformly sampled, strictly increasing time.
@@ -98,104 +109,75 @@ class VehicleMotion:
     source : str
         What the motion is (e.g. ``"urban parcours seed 0"``, a file name).
 
-    All arrays are read-only copies. The arrays must be finite and of equal length.
+    All arrays are read-only copies; they must be finite and of equal length. Channels read as
+    attributes (``motion.a_x_mps2``, None when absent) or by name (``motion["a_x_mps2"]``).
     """
 
-    t_s: NDArray[np.float64]
-    v_mps: NDArray[np.float64]
-    a_x_mps2: NDArray[np.float64]
-    a_y_mps2: NDArray[np.float64]
-    yaw_rate_radps: NDArray[np.float64]
-    a_z_mps2: NDArray[np.float64] | None = None
-    roll_rate_radps: NDArray[np.float64] | None = None
-    pitch_rate_radps: NDArray[np.float64] | None = None
-    x_m: NDArray[np.float64] | None = None
-    y_m: NDArray[np.float64] | None = None
-    psi_rad: NDArray[np.float64] | None = None
     events: tuple[Event, ...] | None = None
     source: str = ""
 
-    def __post_init__(self) -> None:
-        t = _as_channel("t_s", self.t_s, None)
+    def __init__(self, t_s, v_mps=None, a_x_mps2=None, a_y_mps2=None, yaw_rate_radps=None, a_z_mps2=None,
+                 roll_rate_radps=None, pitch_rate_radps=None, x_m=None, y_m=None, psi_rad=None, *,
+                 events=None, source: str = "") -> None:
+        given = {"v_mps": v_mps, "a_x_mps2": a_x_mps2, "a_y_mps2": a_y_mps2, "yaw_rate_radps": yaw_rate_radps,
+                 "a_z_mps2": a_z_mps2, "roll_rate_radps": roll_rate_radps, "pitch_rate_radps": pitch_rate_radps,
+                 "x_m": x_m, "y_m": y_m, "psi_rad": psi_rad}
+        t = _as_channel("t_s", t_s, None)
         try:
             check_time_vector(t, source="VehicleMotion.t_s")
         except InputFileError as exc:
             raise ParameterError(str(exc)) from None
-        object.__setattr__(self, "t_s", t)
+        channels = {}
         for name in CHANNELS:
-            value = getattr(self, name)
+            value = given[name]
             if value is None:
                 if name in REQUIRED_CHANNELS:
                     raise ParameterError(f"VehicleMotion: channel {name} is required.")
                 continue
-            object.__setattr__(self, name, _as_channel(name, value, t.size))
-        if self.events is not None:
-            object.__setattr__(self, "events", tuple(self.events))
+            channels[name] = _as_channel(name, value, t.size)
+        object.__setattr__(self, "t_s", t)
+        object.__setattr__(self, "channels", channels)
+        object.__setattr__(self, "events", None if events is None else tuple(events))
+        object.__setattr__(self, "source", str(source))
+
+    v_mps = _channel_property("v_mps", "m/s")
+    a_x_mps2 = _channel_property("a_x_mps2", "m/s^2")
+    a_y_mps2 = _channel_property("a_y_mps2", "m/s^2")
+    yaw_rate_radps = _channel_property("yaw_rate_radps", "rad/s")
+    a_z_mps2 = _channel_property("a_z_mps2", "m/s^2")
+    roll_rate_radps = _channel_property("roll_rate_radps", "rad/s")
+    pitch_rate_radps = _channel_property("pitch_rate_radps", "rad/s")
+    x_m = _channel_property("x_m", "m")
+    y_m = _channel_property("y_m", "m")
+    psi_rad = _channel_property("psi_rad", "rad")
 
     # ------------------------------------------------------------------ properties
     @property
-    def dt_s(self) -> float:
-        """Sample step, s."""
-        return float((self.t_s[-1] - self.t_s[0]) / (self.t_s.size - 1))
-
-    @property
-    def sample_rate_hz(self) -> float:
-        """Sample rate, Hz."""
-        return 1.0 / self.dt_s
-
-    @property
-    def duration_s(self) -> float:
-        """``t_s[-1] - t_s[0]``, s."""
-        return float(self.t_s[-1] - self.t_s[0])
-
-    @property
     def channel_names(self) -> tuple[str, ...]:
-        """Names of the channels present (without ``t_s``)."""
-        return tuple(n for n in CHANNELS if getattr(self, n) is not None)
+        """Names of the channels present (without ``t_s``), in the order of :data:`CHANNELS`."""
+        return tuple(self.channels)
 
     def channel(self, name: str) -> NDArray[np.float64]:
-        """The channel ``name`` (``t_s`` or one of :data:`CHANNELS`), read-only."""
-        if name == "t_s":
-            return self.t_s
-        if name not in CHANNELS:
-            raise ParameterError(f"unknown channel {name!r}; known: t_s, {', '.join(CHANNELS)}.")
-        value = getattr(self, name)
-        if value is None:
-            raise ParameterError(
-                f"channel {name!r} is not in this motion; present: {', '.join(self.channel_names)}."
-            )
-        return value
+        """The channel ``name`` (``t_s`` or one of :data:`CHANNELS`), read-only.
 
-    def _channels(self) -> dict[str, NDArray[np.float64]]:
-        return {n: getattr(self, n) for n in self.channel_names}
+        Raises
+        ------
+        ChannelError
+            (a ``ParameterError``) for a name that is not a motion channel or not in this motion.
+        """
+        if name != "t_s" and name not in CHANNELS:
+            raise ChannelError(f"unknown channel {name!r}; known: t_s, {', '.join(CHANNELS)}.")
+        if name != "t_s" and name not in self.channels:
+            raise ChannelError(f"channel {name!r} is not in this motion; present: {', '.join(self.channel_names)}.")
+        return self[name]
 
     def _replace(self, t, channels, events="keep") -> VehicleMotion:
         ev = self.events if events == "keep" else events
         return VehicleMotion(t_s=t, **channels, events=ev, source=self.source)
 
     # ------------------------------------------------------------------ conversions
-    def to_frame(self):
-        """pandas DataFrame with column ``t_s`` and the present channels (names as attributes)."""
-        import pandas as pd
-
-        return pd.DataFrame({"t_s": self.t_s, **self._channels()})
-
-    def write(self, path: str | os.PathLike) -> Path:
-        """Write the channels to ``.csv`` or ``.parquet`` (by extension), atomically.
-
-        The manoeuvre log is not written. Returns the path.
-        """
-        path = Path(path)
-        suffix = path.suffix.lower()
-        if suffix not in (".csv", ".parquet", ".pq"):
-            raise ParameterError(f"{path}: unknown file type '{path.suffix}'; use .csv or .parquet.")
-        frame = self.to_frame()
-        with atomic_path(path) as tmp:
-            if suffix == ".csv":
-                frame.to_csv(tmp, index=False, float_format="%.17g")
-            else:
-                frame.to_parquet(tmp, index=False)
-        return path
+    # to_frame() and write() come from Signals: a ``t_s`` column, then the present channels (the
+    # manoeuvre log is not written).
 
     @classmethod
     def read(
@@ -243,7 +225,7 @@ class VehicleMotion:
         0.4 x ``rate_hz``, at least 60 dB down from 0.45 x ``rate_hz``), then interpolates
         linearly; up-sampling uses a cubic spline. The log is kept.
         """
-        t, ch = _filters.resample_uniform(self.t_s, self._channels(), float(rate_hz))
+        t, ch = _filters.resample_uniform(self.t_s, self.channels, float(rate_hz))
         return self._replace(t, ch)
 
     def lowpass(self, cutoff_hz: float, *, transition_hz: float | None = None) -> VehicleMotion:
@@ -257,7 +239,7 @@ class VehicleMotion:
             Transition width, default ``cutoff_hz / 2`` [chosen].
         """
         taps = _filters.fir_lowpass_taps(self.sample_rate_hz, float(cutoff_hz), transition_hz)
-        ch = {n: _filters.fir_filter(x, taps) for n, x in self._channels().items()}
+        ch = {n: _filters.fir_filter(x, taps) for n, x in self.channels.items()}
         return self._replace(self.t_s, ch)
 
     def slice(self, t0_s: float, t1_s: float) -> VehicleMotion:
@@ -265,7 +247,7 @@ class VehicleMotion:
         keep = (self.t_s >= t0_s) & (self.t_s <= t1_s)
         if keep.sum() < 2:
             raise ParameterError(f"slice({t0_s!r}, {t1_s!r}) keeps fewer than two samples.")
-        ch = {n: x[keep] for n, x in self._channels().items()}
+        ch = {n: x[keep] for n, x in self.channels.items()}
         ev = None
         if self.events is not None:
             ev = tuple(e for e in self.events if e.t_end_s >= t0_s and e.t_start_s <= t1_s)

@@ -1,10 +1,28 @@
-"""Studies that combine the models: floor overview, the horizontal chain, the acceptable surface."""
+"""Studies that combine the models: floor overview, the horizontal chain, the acceptable surface,
+energy and scaling. Every study returns a typed result (a frozen dataclass, ``to_dict()`` for
+``--json``)."""
 
 from wmds.studies._acceptable import (
     ASPHALT_DEPTH_GAUGE_M,
+    AcceptableSurface,
+    AcceptableSurfaceGrid,
     AcceptableSurfaceParams,
+    AsphaltComparison,
+    ExceedanceSummary,
+    FloorDisturbances,
+    FloorExcitation,
+    GridRow,
+    IndirectDisturbanceRow,
+    IndirectDisturbances,
+    SearchResult,
+    SeedExceedance,
+    SeedPoint,
+    StaticDisturbanceRow,
+    StaticDisturbances,
+    TrajectoryBrief,
     acceptable_surface,
     acceptable_surface_grid,
+    disturbances_on_floor,
     exceedance_level,
     floor_excitation,
     head_vibration,
@@ -12,41 +30,82 @@ from wmds.studies._acceptable import (
     running_total_vibration,
     search_roughness,
     static_disturbances,
+    vertical_params,
     vertical_response,
 )
-from wmds.studies._horizontal import HorizontalRun, horizontal_run
-from wmds.studies._floor import (
-    DEFAULT_FLOOR_ROUGHNESS_M3,
-    DEFAULT_FLOOR_WAVINESS,
-    FloorOverview,
-    floor_overview,
+from wmds.studies._energy import SESSION_H_DEFAULT, EnergyCriterion, EnergyStudy, EnergySummary, energy_study
+from wmds.studies._floor import DEFAULT_FLOOR_ROUGHNESS_M3, DEFAULT_FLOOR_WAVINESS, FloorOverview, floor_overview
+from wmds.studies._horizontal import HorizontalRun, HorizontalSummary, horizontal_run
+from wmds.studies._scaling import (
+    COMMAND_QUANTITIES,
+    DEFAULT_SCALES,
+    POWER_QUANTITIES,
+    QUANTITIES,
+    Aggregate,
+    PowerLawFit,
+    PowerScaling,
+    ScalingStudy,
+    power_law_fit,
+    scaling_study,
 )
 
 __all__ = [
+    # floor overview
+    "DEFAULT_FLOOR_ROUGHNESS_M3",
+    "DEFAULT_FLOOR_WAVINESS",
+    "FloorOverview",
+    "floor_overview",
+    # the horizontal chain
+    "HorizontalRun",
+    "HorizontalSummary",
+    "horizontal_run",
+    # acceptable surface: the study, the grid and their results
     "ASPHALT_DEPTH_GAUGE_M",
     "AcceptableSurfaceParams",
     "acceptable_surface",
     "acceptable_surface_grid",
+    "AcceptableSurface",
+    "AcceptableSurfaceGrid",
+    "AsphaltComparison",
+    "ExceedanceSummary",
+    "GridRow",
+    "SeedExceedance",
+    "SeedPoint",
+    "TrajectoryBrief",
+    # acceptable surface: the steps
+    "FloorExcitation",
+    "SearchResult",
     "exceedance_level",
     "floor_excitation",
     "head_vibration",
-    "indirect_disturbances",
     "running_total_vibration",
     "search_roughness",
-    "static_disturbances",
+    "vertical_params",
     "vertical_response",
-    "DEFAULT_FLOOR_ROUGHNESS_M3",
-    "DEFAULT_FLOOR_WAVINESS",
-    "FloorOverview",
-    "HorizontalRun",
-    "floor_overview",
-    "horizontal_run",
+    # disturbances on a floor
+    "FloorDisturbances",
+    "IndirectDisturbanceRow",
+    "IndirectDisturbances",
+    "StaticDisturbanceRow",
+    "StaticDisturbances",
+    "disturbances_on_floor",
+    "indirect_disturbances",
+    "static_disturbances",
+    # energy
+    "SESSION_H_DEFAULT",
+    "EnergyCriterion",
+    "EnergyStudy",
+    "EnergySummary",
+    "energy_study",
+    # scaling
+    "COMMAND_QUANTITIES",
+    "DEFAULT_SCALES",
+    "POWER_QUANTITIES",
+    "QUANTITIES",
+    "Aggregate",
+    "PowerLawFit",
+    "PowerScaling",
+    "ScalingStudy",
+    "power_law_fit",
+    "scaling_study",
 ]
-
-from wmds.studies._scaling import DEFAULT_SCALES, power_law_fit, scaling_study  # noqa: E402
-
-__all__ += ["DEFAULT_SCALES", "power_law_fit", "scaling_study"]
-
-from wmds.studies._energy import SESSION_H_DEFAULT, EnergyStudy, energy_study  # noqa: E402
-
-__all__ += ["SESSION_H_DEFAULT", "EnergyStudy", "energy_study"]

@@ -32,20 +32,21 @@ import json
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 
 from wmds._errors import InputFileError, ParameterError
 from wmds._io import atomic_write_text, json_default
+from wmds._results import Result, json_field
 from wmds.design import G, Design
 from wmds.perception import direction_deviation, evaluate_vibration, weber_ratio
-from wmds.platform import wheel_inertia_kgm2 as platform_wheel_inertia_kgm2
-from wmds.platform._control import quasi_static_wheel_loads
+from wmds.platform import WheelDrive, quasi_static_wheel_loads
 from wmds.surface import DEFAULT_PATH_SPACING_M, SurfaceField, iso8608_class, path_track_heights
-from wmds.surface._field import DEFAULT_OMEGA_MAX_RAD_M
+from wmds.surface import DEFAULT_OMEGA_MAX_RAD_M
 from wmds.tyre import MagicFormula, constant_torque_response
 from wmds.vertical import VerticalParams, floor_state, simulate_vertical
 
@@ -62,7 +63,7 @@ class AcceptableSurfaceParams:
 
     Attributes
     ----------
-    tire : {"solid", "linear"}
+    tyre : {"solid", "linear"}
         "solid": the nonlinear solid-tyre characteristic with loss of contact (the theses);
         "linear": its tangent at the static load without contact loss (exact in one run).
     waviness : float
@@ -96,7 +97,7 @@ class AcceptableSurfaceParams:
         every 5 deg].
     """
 
-    tire: str = "solid"
+    tyre: str = "solid"
     waviness: float = 2.0
     omega_min_rad_m: float = 2.0 * math.pi / 20.0
     omega_max_rad_m: float = DEFAULT_OMEGA_MAX_RAD_M
@@ -111,8 +112,8 @@ class AcceptableSurfaceParams:
     static_directions: int = 72
 
     def __post_init__(self) -> None:
-        if self.tire not in ("solid", "linear"):
-            raise ParameterError(f"tire {self.tire!r}: use 'solid' (nonlinear) or 'linear'")
+        if self.tyre not in ("solid", "linear"):
+            raise ParameterError(f"tyre {self.tyre!r}: use 'solid' (nonlinear) or 'linear'")
         for name in ("waviness", "omega_min_rad_m", "omega_max_rad_m", "spacing_m", "rtol", "tau_s",
                      "disturbance_speed_mps", "disturbance_minutes"):
             v = getattr(self, name)
@@ -132,10 +133,10 @@ def _check_exceedance(e: float) -> float:
     return float(e)
 
 
-def vertical_params(design: Design, tire: str = "solid") -> VerticalParams:
+def vertical_params(design: Design, tyre: str = "solid") -> VerticalParams:
     """The tyre-sprung model of a design, nonlinear ("solid") or linearised ("linear")."""
     vp = VerticalParams.from_design(design)
-    return vp.linearised() if tire == "linear" else vp
+    return vp.linearised() if tyre == "linear" else vp
 
 
 # --------------------------------------------------------------------------------------------
@@ -329,8 +330,130 @@ def search_roughness(level: Callable[[float], dict[float, float]], exceedances: 
 # --------------------------------------------------------------------------------------------
 
 
+@dataclass(frozen=True)
+class StaticDisturbanceRow(Result):
+    """Static disturbance at one sustained acceleration: maxima over the checked directions
+    (those where no wheel lifts off).
+
+    Attributes
+    ----------
+    acceleration_mps2 : float, m/s^2
+        Magnitude of the sustained horizontal acceleration.
+    tilt_deg_max : float, deg
+        Largest tilt of the body on its deflected tyres.
+    direction_deviation_deg_max : float, deg
+        Largest angle between the felt and the demanded acceleration.
+    weber_ratio_max : float
+        Largest Weber ratio of the felt against the demanded acceleration (vectors).
+    felt_excess_mps2_max, felt_excess_mps2_min : float, m/s^2
+        Range of |felt| - |a| (positive where the tilt adds to the cue).
+    """
+
+    acceleration_mps2: float
+    tilt_deg_max: float
+    direction_deviation_deg_max: float
+    weber_ratio_max: float
+    felt_excess_mps2_max: float
+    felt_excess_mps2_min: float
+
+
+@dataclass(frozen=True)
+class StaticDisturbances(Result):
+    """Result of :func:`static_disturbances`.
+
+    Attributes
+    ----------
+    tilt_deg_max, direction_deviation_deg_max : float, deg
+        Maxima over all accelerations and directions.
+    weber_ratio_max : float
+        Maximum Weber ratio over all accelerations and directions.
+    direction_jnd_deg : float, deg
+        The design's just-noticeable direction difference, for comparison.
+    by_acceleration : tuple of StaticDisturbanceRow
+        One row per acceleration with at least one direction without lift-off.
+    lift_off_mps2 : tuple of float, m/s^2
+        Accelerations at which a wheel lifts off in some direction (those directions left out).
+    """
+
+    tilt_deg_max: float
+    direction_deviation_deg_max: float
+    weber_ratio_max: float
+    direction_jnd_deg: float
+    by_acceleration: tuple[StaticDisturbanceRow, ...]
+    lift_off_mps2: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class IndirectDisturbanceRow(Result):
+    """Indirect disturbance at one reference acceleration and direction.
+
+    Attributes
+    ----------
+    acceleration_mps2 : float, m/s^2
+        Reference acceleration.
+    direction_deg : float, deg
+        Its direction in the platform frame P.
+    weber_ratio_q50, weber_ratio_q95, weber_ratio_max : float
+        Median, 95 % quantile and maximum over the samples of the Weber ratio of the felt
+        acceleration against the reference.
+    """
+
+    acceleration_mps2: float
+    direction_deg: float
+    weber_ratio_q50: float
+    weber_ratio_q95: float
+    weber_ratio_max: float
+
+
+@dataclass(frozen=True)
+class IndirectDisturbances(Result):
+    """Result of :func:`indirect_disturbances`.
+
+    Attributes
+    ----------
+    weber_ratio_max : float
+        Largest Weber ratio over all rows.
+    weber_ratio_q95_max : float
+        Largest 95 % quantile over all rows.
+    speed_mps : float, m/s
+        Rolling speed of the isolated wheels.
+    by_acceleration : tuple of IndirectDisturbanceRow
+        One row per evaluated acceleration and direction.
+    skipped_mps2 : tuple of float, m/s^2
+        Accelerations skipped (beyond the friction margin, or a wheel lifts off), sorted.
+    """
+
+    weber_ratio_max: float
+    weber_ratio_q95_max: float
+    speed_mps: float
+    by_acceleration: tuple[IndirectDisturbanceRow, ...]
+    skipped_mps2: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class FloorDisturbances(Result):
+    """Result of :func:`disturbances_on_floor`.
+
+    Attributes
+    ----------
+    indirect : IndirectDisturbances
+        Floor-induced load variations turned into drive-force variations.
+    static : StaticDisturbances
+        Tilt on the tyres under sustained acceleration.
+    roughness_coefficient_m3 : float, m^3
+        The floor they were evaluated on.
+    record_s : float, s
+        Length of the record of tyre loads used for the indirect disturbances.
+    """
+
+    indirect: IndirectDisturbances
+    static: StaticDisturbances
+    roughness_coefficient_m3: float
+    record_s: float
+
+
 def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, directions: int = 72,
-                        tire: str = "solid") -> dict:
+                        tyre: str = "solid") -> StaticDisturbances:
     """Tilt of the platform on its tyres under sustained horizontal acceleration, and its effect.
 
     For an acceleration a in direction beta (P) the quasi-static wheel loads
@@ -343,9 +466,10 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
     ``direction_deviation_deg_max``, ``weber_ratio_max`` and ``by_acceleration`` (also the range of
     |felt| - |a|, positive where the tilt adds to the cue); accelerations at which a wheel's
     quasi-static load vanishes in some direction (tipping, a/g >= r/h) are listed under
-    ``lift_off_mps2`` and those directions left out.
+    ``lift_off_mps2`` and those directions left out (:class:`StaticDisturbances`).
+    ``tyre``: "solid" (nonlinear characteristic) or "linear" (its tangent).
     """
-    vp = vertical_params(design, tire)
+    vp = vertical_params(design, tyre)
     w = np.asarray(vp.wheel_positions_m, float)
     t_map = np.column_stack([np.ones(3), -w[:, 0], w[:, 1]])
     beta = np.arange(directions) * 2.0 * math.pi / directions
@@ -378,24 +502,26 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
                                     absolute_threshold_mps2=th.translational_acceleration_mps2, vectors=True))[ok]
         excess = (np.hypot(felt[:, 0], felt[:, 1]) - a)[ok]
         if tilt.size:
-            rows.append({"acceleration_mps2": float(a), "tilt_deg_max": float(tilt.max()),
-                         "direction_deviation_deg_max": float(dev.max()), "weber_ratio_max": float(wr.max()),
-                         "felt_excess_mps2_max": float(excess.max()), "felt_excess_mps2_min": float(excess.min())})
+            rows.append(StaticDisturbanceRow(
+                acceleration_mps2=float(a), tilt_deg_max=float(tilt.max()),
+                direction_deviation_deg_max=float(dev.max()), weber_ratio_max=float(wr.max()),
+                felt_excess_mps2_max=float(excess.max()), felt_excess_mps2_min=float(excess.min())))
     if not rows:
         raise ParameterError("every checked acceleration lifts a wheel off: no static disturbance to evaluate")
-    return {
-        "tilt_deg_max": max(r["tilt_deg_max"] for r in rows),
-        "direction_deviation_deg_max": max(r["direction_deviation_deg_max"] for r in rows),
-        "weber_ratio_max": max(r["weber_ratio_max"] for r in rows),
-        "direction_jnd_deg": math.degrees(th.direction_jnd_rad),
-        "by_acceleration": rows,
-        "lift_off_mps2": lift,
-    }
+    return StaticDisturbances(
+        tilt_deg_max=max(r.tilt_deg_max for r in rows),
+        direction_deviation_deg_max=max(r.direction_deviation_deg_max for r in rows),
+        weber_ratio_max=max(r.weber_ratio_max for r in rows),
+        direction_jnd_deg=math.degrees(th.direction_jnd_rad),
+        by_acceleration=tuple(rows),
+        lift_off_mps2=tuple(lift),
+    )
 
 
 def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, accelerations_mps2: Sequence[float],
                           *, speed_mps: float = 1.0, directions_rad: Sequence[float] = (0.0, math.pi),
-                          tyre: MagicFormula | None = None, wheel_inertia_kgm2: float | None = None) -> dict:
+                          tyre: MagicFormula | None = None,
+                          wheel_inertia_kgm2: float | None = None) -> IndirectDisturbances:
     """Weber ratios of the drive acceleration when the floor makes the tyre loads vary.
 
     For a reference acceleration a in direction beta (platform frame P) the quasi-static wheel
@@ -408,14 +534,14 @@ def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, acc
     the design) is taken at every sample.
 
     Returns ``weber_ratio_max``, ``weber_ratio_q95_max`` and per acceleration and direction the
-    50 % / 95 % quantiles and maximum. Accelerations with a / g >= 95 % of the tyres' friction
-    (the wheels would spin up on the first load dip; the margin is [chosen]) or at which a
-    wheel lifts off are skipped and listed under ``skipped_mps2``.
+    50 % / 95 % quantiles and maximum (:class:`IndirectDisturbances`). Accelerations with a / g >=
+    95 % of the tyres' friction (the wheels would spin up on the first load dip; the margin is
+    [chosen]) or at which a wheel lifts off are skipped and listed under ``skipped_mps2``.
     """
     tyre = tyre or MagicFormula.for_tyre(design.wheel_unit.tyre)
     pl, wu = design.platform, design.wheel_unit
     nw = wu.tyre.wheels_per_unit
-    jw = platform_wheel_inertia_kgm2(design) if wheel_inertia_kgm2 is None else wheel_inertia_kgm2
+    jw = WheelDrive.from_design(design).inertia_kgm2 if wheel_inertia_kgm2 is None else wheel_inertia_kgm2
     fz = np.asarray(forces_n, float)
     th = design.perception
     fs = pl.mass_kg * G / 3.0
@@ -439,23 +565,278 @@ def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, acc
             felt = total / pl.mass_kg
             wr = np.asarray(weber_ratio(felt, a, weber_coefficient=th.weber_coefficient,
                                         absolute_threshold_mps2=th.translational_acceleration_mps2))
-            rows.append({"acceleration_mps2": float(a), "direction_deg": math.degrees(beta),
-                         "weber_ratio_q50": float(np.quantile(wr, 0.5)),
-                         "weber_ratio_q95": float(np.quantile(wr, 0.95)), "weber_ratio_max": float(wr.max())})
+            rows.append(IndirectDisturbanceRow(
+                acceleration_mps2=float(a), direction_deg=math.degrees(beta),
+                weber_ratio_q50=float(np.quantile(wr, 0.5)), weber_ratio_q95=float(np.quantile(wr, 0.95)),
+                weber_ratio_max=float(wr.max())))
     if not rows:
         raise ParameterError("every reference acceleration is beyond the tyres' friction or lifts a wheel")
-    return {
-        "weber_ratio_max": max(r["weber_ratio_max"] for r in rows),
-        "weber_ratio_q95_max": max(r["weber_ratio_q95"] for r in rows),
-        "speed_mps": speed_mps,
-        "by_acceleration": rows,
-        "skipped_mps2": sorted(set(skipped)),
-    }
+    return IndirectDisturbances(
+        weber_ratio_max=max(r.weber_ratio_max for r in rows),
+        weber_ratio_q95_max=max(r.weber_ratio_q95 for r in rows),
+        speed_mps=speed_mps,
+        by_acceleration=tuple(rows),
+        skipped_mps2=tuple(sorted(set(skipped))),
+    )
 
 
 # --------------------------------------------------------------------------------------------
 # the study: one point and the grid
 # --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SeedExceedance(Result):
+    """Acceptable roughness of one floor seed for one allowed exceedance.
+
+    Attributes
+    ----------
+    roughness_coefficient_m3 : float, m^3
+        Largest roughness found at which the criterion holds.
+    upper_m3 : float, m^3
+        Smallest roughness found at which it fails (equal for the linear tyre).
+    exceedance_share : float
+        Share of time with a_v above the threshold at ``roughness_coefficient_m3``.
+    evaluations : int
+        Vertical simulations the search used for this exceedance.
+    a_v_max_mps2 : float, m/s^2
+        Largest a_v at ``roughness_coefficient_m3``.
+    """
+
+    roughness_coefficient_m3: float
+    upper_m3: float
+    exceedance_share: float
+    evaluations: int
+    a_v_max_mps2: float
+
+
+@dataclass(frozen=True)
+class SeedPoint(Result):
+    """The acceptable roughness on one floor seed for every exceedance; the unit that the grid
+    persists (``points/*.json`` hold ``{"settings": ..., "point": point.to_dict()}``).
+
+    Attributes
+    ----------
+    seed : int
+        Floor seed.
+    by_exceedance : dict of str to SeedExceedance
+        Keyed by the exceedance written with ``f"{e:g}"`` ("0", "0.1", ...).
+    elapsed_s : float, s
+        Wall time of the point.
+    """
+
+    seed: int
+    by_exceedance: dict[str, SeedExceedance]
+    elapsed_s: float
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> SeedPoint:
+        """The point from its :meth:`to_dict` form (as stored by the grid)."""
+        return cls(seed=data["seed"], elapsed_s=data["elapsed_s"],
+                   by_exceedance={k: SeedExceedance(**v) for k, v in data["by_exceedance"].items()})
+
+
+@dataclass(frozen=True)
+class ExceedanceSummary(Result):
+    """The acceptable floor for one allowed exceedance, over the floor seeds.
+
+    Attributes
+    ----------
+    exceedance : float
+        Allowed share of time with a_v above the threshold.
+    roughness_coefficient_m3 : float, m^3
+        Median over the seeds of the acceptable roughness coefficient Phi_h(1 rad/m).
+    roughness_coefficient_m3_range : tuple of 2 float, m^3
+        Smallest and largest over the seeds.
+    roughness_coefficient_m3_per_seed : tuple of float, m^3
+        Per seed, in seed order.
+    depth_gauge_4m_m : float, m
+        Mean depth gauge over 4 m of a floor with the median roughness.
+    iso8608_class : str
+        ISO 8608 class of the median roughness.
+    exceedance_share : float
+        Median over the seeds of the share of time above the threshold on the found floor.
+    """
+
+    exceedance: float
+    roughness_coefficient_m3: float
+    roughness_coefficient_m3_range: tuple[float, float]
+    roughness_coefficient_m3_per_seed: tuple[float, ...]
+    depth_gauge_4m_m: float
+    iso8608_class: str
+    exceedance_share: float
+
+
+@dataclass(frozen=True)
+class GridRow(Result):
+    """One (scale, exceedance) row of :func:`acceptable_surface_grid`.
+
+    Attributes
+    ----------
+    scale : float
+        Motion scaling factor s.
+    exceedance : float
+        Allowed share of time with a_v above the threshold.
+    roughness_coefficient_m3 : float, m^3
+        Median over the seeds of the acceptable roughness coefficient.
+    roughness_coefficient_m3_range : tuple of 2 float, m^3
+        Smallest and largest over the seeds.
+    roughness_coefficient_m3_per_seed : tuple of float, m^3
+        Per seed.
+    depth_gauge_4m_m : float, m
+        Mean depth gauge over 4 m of the median roughness.
+    iso8608_class : str
+        Its ISO 8608 class.
+    exceedance_share : float
+        Median over the seeds of the share of time above the threshold on the found floor.
+    """
+
+    scale: float
+    exceedance: float
+    roughness_coefficient_m3: float
+    roughness_coefficient_m3_range: tuple[float, float]
+    roughness_coefficient_m3_per_seed: tuple[float, ...]
+    depth_gauge_4m_m: float
+    iso8608_class: str
+    exceedance_share: float
+
+
+@dataclass(frozen=True)
+class AsphaltComparison(Result):
+    """What road asphalt means for the acceptable floor.
+
+    Attributes
+    ----------
+    depth_gauge_4m_m : float, m
+        Depth gauge over 4 m of good asphalt (:data:`ASPHALT_DEPTH_GAUGE_M`).
+    roughness_coefficient_m3 : float, m^3
+        The roughness coefficient with that mean depth gauge.
+    acceptable : bool
+        Whether it is at most the acceptable roughness (first exceedance).
+    """
+
+    depth_gauge_4m_m: float
+    roughness_coefficient_m3: float
+    acceptable: bool
+
+
+@dataclass(frozen=True)
+class TrajectoryBrief(Result):
+    """Headline numbers of the horizontal run that gave the trajectory.
+
+    Attributes
+    ----------
+    tracking_rms_mps2 : float, m/s^2
+        R.m.s. of perceived minus scaled demanded horizontal specific force.
+    max_speed_mps : float, m/s
+        Top platform speed.
+    max_distance_from_origin_m : float, m
+        Farthest distance from the origin of the driving area.
+    """
+
+    tracking_rms_mps2: float
+    max_speed_mps: float
+    max_distance_from_origin_m: float
+
+
+@dataclass(frozen=True)
+class AcceptableSurface(Result):
+    """Result of :func:`acceptable_surface`. The first seven fields are those of the first
+    exceedance's :class:`ExceedanceSummary` (``by_exceedance[0]``).
+
+    Attributes
+    ----------
+    exceedance ... exceedance_share
+        The seven fields of :class:`ExceedanceSummary` (same names, m^3 and m), for the first
+        exceedance.
+    design : str
+        Design name.
+    tyre : str
+        "solid" or "linear" (JSON key ``tire``).
+    scale : float
+        Motion scaling factor.
+    minutes : float, min
+        Length of the scenario.
+    seeds : tuple of SeedPoint
+        Per-seed results.
+    threshold_mps2 : float, m/s^2
+        Perception threshold of the total vibration value.
+    by_exceedance : tuple of ExceedanceSummary
+        One per exceedance, in the order given.
+    asphalt : AsphaltComparison
+    horizontal : TrajectoryBrief
+    weber_ratio_max : float or None
+        Largest Weber ratio of the indirect disturbances (None, and left out of the JSON,
+        without ``disturbances``; so are the next three).
+    tilt_deg_max, direction_deviation_deg_max : float or None, deg
+        Largest static tilt and direction error.
+    disturbances : FloorDisturbances or None
+        The details of both disturbances.
+    elapsed_s : float, s
+        Wall time.
+    """
+
+    exceedance: float
+    roughness_coefficient_m3: float
+    roughness_coefficient_m3_range: tuple[float, float]
+    roughness_coefficient_m3_per_seed: tuple[float, ...]
+    depth_gauge_4m_m: float
+    iso8608_class: str
+    exceedance_share: float
+    design: str
+    tyre: str = json_field(key="tire")
+    scale: float
+    minutes: float
+    seeds: tuple[SeedPoint, ...]
+    threshold_mps2: float
+    by_exceedance: tuple[ExceedanceSummary, ...]
+    asphalt: AsphaltComparison
+    horizontal: TrajectoryBrief
+    weber_ratio_max: float | None = json_field(omit_if_none=True)
+    tilt_deg_max: float | None = json_field(omit_if_none=True)
+    direction_deviation_deg_max: float | None = json_field(omit_if_none=True)
+    disturbances: FloorDisturbances | None = json_field(omit_if_none=True)
+    elapsed_s: float
+
+
+@dataclass(frozen=True)
+class AcceptableSurfaceGrid(Result):
+    """Result of :func:`acceptable_surface_grid`.
+
+    Attributes
+    ----------
+    design : str
+        Design name.
+    tyre : str
+        "solid" or "linear" (JSON key ``tire``).
+    waviness : float
+        Waviness w of the floors.
+    minutes : float, min
+        Length of the urban parcours.
+    seeds : int
+        Number of floor seeds per scale.
+    scales : tuple of float
+        Scaling factors, in the order given.
+    exceedances : tuple of float
+        Allowed exceedances.
+    rows : tuple of GridRow
+        One per scale and exceedance (scale-major).
+    points_reused : int
+        Finished (scale, seed) points read back from ``out_dir/points/``.
+    asphalt_roughness_coefficient_m3 : float, m^3
+        Roughness coefficient of 2 mm mean depth gauge over 4 m.
+    """
+
+    design: str
+    tyre: str = json_field(key="tire")
+    waviness: float
+    minutes: float
+    seeds: int
+    scales: tuple[float, ...]
+    exceedances: tuple[float, ...]
+    rows: tuple[GridRow, ...]
+    points_reused: int
+    asphalt_roughness_coefficient_m3: float
 
 
 def _trajectory(design: Design, motion, scale: float, params: AcceptableSurfaceParams):
@@ -467,12 +848,12 @@ def _trajectory(design: Design, motion, scale: float, params: AcceptableSurfaceP
 
 
 def _seed_point(design: Design, vp: VerticalParams, motion, pose, seed: int, exceedances: Sequence[float],
-                params: AcceptableSurfaceParams, progress: Progress | None) -> dict:
-    """Acceptable roughness on floor ``seed`` for every exceedance (JSON-ready dict)."""
+                params: AcceptableSurfaceParams, progress: Progress | None) -> SeedPoint:
+    """Acceptable roughness on floor ``seed`` for every exceedance."""
     t0 = time.perf_counter()
     exc = floor_excitation(design, motion.t_s, *pose, seed=seed, params=params, progress=progress)
     threshold = design.perception.vibration_total_mps2
-    linear = params.tire == "linear"
+    linear = params.tyre == "linear"
     stats: dict[float, tuple[float, float]] = {}
     base: dict[str, object] = {}
 
@@ -495,9 +876,9 @@ def _seed_point(design: Design, vp: VerticalParams, motion, pose, seed: int, exc
             a_max, share = float(a_v.max()), float(np.mean(a_v > threshold))
         else:
             a_max, share = stats[phi]
-        per_e[f"{e:g}"] = {"roughness_coefficient_m3": phi, "upper_m3": r.upper_m3, "exceedance_share": share,
-                           "evaluations": r.evaluations, "a_v_max_mps2": a_max}
-    return {"seed": seed, "by_exceedance": per_e, "elapsed_s": time.perf_counter() - t0}
+        per_e[f"{e:g}"] = SeedExceedance(roughness_coefficient_m3=phi, upper_m3=r.upper_m3, exceedance_share=share,
+                                         evaluations=r.evaluations, a_v_max_mps2=a_max)
+    return SeedPoint(seed=seed, by_exceedance=per_e, elapsed_s=time.perf_counter() - t0)
 
 
 @functools.lru_cache(maxsize=4)
@@ -507,26 +888,31 @@ def _relation(waviness: float):
     return depth_gauge_relation(waviness=waviness)
 
 
-def _summarise(points: list[dict], exceedance: float, relation) -> dict:
+def _summarise(points: Sequence[SeedPoint], exceedance: float, relation) -> ExceedanceSummary:
     key = f"{exceedance:g}"
-    phis = np.array([p["by_exceedance"][key]["roughness_coefficient_m3"] for p in points])
-    shares = np.array([p["by_exceedance"][key]["exceedance_share"] for p in points])
+    phis = np.array([p.by_exceedance[key].roughness_coefficient_m3 for p in points])
+    shares = np.array([p.by_exceedance[key].exceedance_share for p in points])
     med = float(np.median(phis))
-    return {
-        "exceedance": exceedance,
-        "roughness_coefficient_m3": med,
-        "roughness_coefficient_m3_range": [float(phis.min()), float(phis.max())],
-        "roughness_coefficient_m3_per_seed": phis.tolist(),
-        "depth_gauge_4m_m": float(relation.depth_gauge(med)),
-        "iso8608_class": iso8608_class(med, relation.waviness),
-        "exceedance_share": float(np.median(shares)),
-    }
+    return ExceedanceSummary(
+        exceedance=exceedance,
+        roughness_coefficient_m3=med,
+        roughness_coefficient_m3_range=(float(phis.min()), float(phis.max())),
+        roughness_coefficient_m3_per_seed=tuple(phis.tolist()),
+        depth_gauge_4m_m=float(relation.depth_gauge(med)),
+        iso8608_class=iso8608_class(med, relation.waviness),
+        exceedance_share=float(np.median(shares)),
+    )
+
+
+def _fields_of(result: Result) -> dict[str, Any]:
+    """The fields of a result as keyword arguments (not converted, unlike ``to_dict``)."""
+    return {f.name: getattr(result, f.name) for f in fields(result)}
 
 
 def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float | Sequence[float] = 0.0,
                        minutes: float = 60.0, seeds: int = 3, scenario_seed: int = 0, floor_seed0: int = 1,
                        motion=None, horizontal=None, params: AcceptableSurfaceParams | None = None,
-                       disturbances: bool = True, progress: Progress | None = None) -> dict:
+                       disturbances: bool = True, progress: Progress | None = None) -> AcceptableSurface:
     """The acceptable driving surface of a design at a scaling factor (05-vertical.md).
 
     Parameters
@@ -554,12 +940,12 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
 
     Returns
     -------
-    dict
-        JSON-ready. For the first exceedance at top level: ``roughness_coefficient_m3`` (median
-        over seeds), ``roughness_coefficient_m3_range``, ``depth_gauge_4m_m``, ``iso8608_class``,
+    AcceptableSurface
+        For the first exceedance at top level: ``roughness_coefficient_m3`` (median over seeds),
+        ``roughness_coefficient_m3_range``, ``depth_gauge_4m_m``, ``iso8608_class``,
         ``exceedance_share``, ``weber_ratio_max``, ``tilt_deg_max``, ``direction_deviation_deg_max``;
         ``by_exceedance`` for all; ``asphalt`` (what 2 mm depth gauge means), ``seeds`` (per-seed
-        details), ``elapsed_s``.
+        details), ``elapsed_s``; ``to_dict()`` is the ``--json`` output.
     """
     from wmds.scenario import urban_parcours
 
@@ -576,7 +962,7 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
         if motion is None:
             raise ParameterError("pass the motion that the horizontal run was made with")
         hr = horizontal
-        scale = float(hr.summary["scale"])
+        scale = float(hr.summary.scale)
         pose = (hr.platform.t_s, hr.platform["x_m"], hr.platform["y_m"], hr.platform["psi_rad"])
     else:
         if motion is None:
@@ -586,7 +972,7 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
         if progress is not None:
             progress("horizontal chain (trajectory)", 0.0)
         hr, pose = _trajectory(design, motion, scale, p)
-    vp = vertical_params(design, p.tire)
+    vp = vertical_params(design, p.tyre)
     points = []
     for j in range(seeds):
         points.append(_seed_point(design, vp, motion, pose, floor_seed0 + j, exceedances, p, progress))
@@ -594,35 +980,38 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
             progress(f"seed {floor_seed0 + j} done", 1.0)
     relation = _relation(p.waviness)
     by_e = [_summarise(points, e, relation) for e in exceedances]
-    out = dict(by_e[0])
-    out.update({
-        "design": design.name,
-        "tire": p.tire,
-        "scale": scale,
-        "minutes": float(motion.t_s[-1] - motion.t_s[0]) / 60.0,
-        "seeds": points,
-        "threshold_mps2": design.perception.vibration_total_mps2,
-        "by_exceedance": by_e,
-        "asphalt": {"depth_gauge_4m_m": ASPHALT_DEPTH_GAUGE_M,
-                    "roughness_coefficient_m3": float(relation.roughness(ASPHALT_DEPTH_GAUGE_M)),
-                    "acceptable": bool(relation.roughness(ASPHALT_DEPTH_GAUGE_M) <= out["roughness_coefficient_m3"])},
-        "horizontal": {k: hr.summary[k] for k in ("tracking_rms_mps2", "max_speed_mps", "max_distance_from_origin_m")},
-    })
+    first = by_e[0]
+    asphalt_phi = relation.roughness(ASPHALT_DEPTH_GAUGE_M)
+    dist = None
     if disturbances:
         if progress is not None:
             progress("disturbances on the acceptable floor", 0.0)
-        dist = disturbances_on_floor(design, vp, motion, pose, out["roughness_coefficient_m3"], seed=floor_seed0,
+        dist = disturbances_on_floor(design, vp, motion, pose, first.roughness_coefficient_m3, seed=floor_seed0,
                                      params=p)
-        out.update({"weber_ratio_max": dist["indirect"]["weber_ratio_max"],
-                    "tilt_deg_max": dist["static"]["tilt_deg_max"],
-                    "direction_deviation_deg_max": dist["static"]["direction_deviation_deg_max"],
-                    "disturbances": dist})
-    out["elapsed_s"] = time.perf_counter() - t_start
-    return out
+    return AcceptableSurface(
+        **_fields_of(first),
+        design=design.name,
+        tyre=p.tyre,
+        scale=scale,
+        minutes=float(motion.t_s[-1] - motion.t_s[0]) / 60.0,
+        seeds=tuple(points),
+        threshold_mps2=design.perception.vibration_total_mps2,
+        by_exceedance=tuple(by_e),
+        asphalt=AsphaltComparison(depth_gauge_4m_m=ASPHALT_DEPTH_GAUGE_M, roughness_coefficient_m3=float(asphalt_phi),
+                                  acceptable=bool(asphalt_phi <= first.roughness_coefficient_m3)),
+        horizontal=TrajectoryBrief(tracking_rms_mps2=hr.summary.tracking_rms_mps2,
+                                   max_speed_mps=hr.summary.max_speed_mps,
+                                   max_distance_from_origin_m=hr.summary.max_distance_from_origin_m),
+        weber_ratio_max=None if dist is None else dist.indirect.weber_ratio_max,
+        tilt_deg_max=None if dist is None else dist.static.tilt_deg_max,
+        direction_deviation_deg_max=None if dist is None else dist.static.direction_deviation_deg_max,
+        disturbances=dist,
+        elapsed_s=time.perf_counter() - t_start,
+    )
 
 
 def disturbances_on_floor(design: Design, vp: VerticalParams, motion, pose, roughness_m3: float, *, seed: int,
-                          params: AcceptableSurfaceParams) -> dict:
+                          params: AcceptableSurfaceParams) -> FloorDisturbances:
     """Indirect (floor-induced load variations) and static (tilt) disturbances on a floor."""
     dt = float(motion.t_s[1] - motion.t_s[0])
     n = min(motion.t_s.size, max(2, int(round(params.disturbance_minutes * 60.0 / dt))))
@@ -631,27 +1020,27 @@ def disturbances_on_floor(design: Design, vp: VerticalParams, motion, pose, roug
     short_pose = tuple(a[:m] for a in pose)
     exc = floor_excitation(design, motion.t_s[:n], *short_pose, seed=seed, params=params)
     _, forces = head_vibration(vp, exc, roughness_m3, tau_s=params.tau_s, keep_forces=True)
-    return {
-        "indirect": indirect_disturbances(design, dt, forces, params.disturbance_accelerations_mps2,
-                                          speed_mps=params.disturbance_speed_mps),
-        "static": static_disturbances(design, params.disturbance_accelerations_mps2,
-                                      directions=params.static_directions, tire=params.tire),
-        "roughness_coefficient_m3": roughness_m3,
-        "record_s": float(motion.t_s[n - 1] - motion.t_s[0]),
-    }
+    return FloorDisturbances(
+        indirect=indirect_disturbances(design, dt, forces, params.disturbance_accelerations_mps2,
+                                       speed_mps=params.disturbance_speed_mps),
+        static=static_disturbances(design, params.disturbance_accelerations_mps2,
+                                   directions=params.static_directions, tyre=params.tyre),
+        roughness_coefficient_m3=roughness_m3,
+        record_s=float(motion.t_s[n - 1] - motion.t_s[0]),
+    )
 
 
 def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0),
                             exceedances: Sequence[float] = (0.0, 0.1, 0.5), minutes: float = 60.0,
                             seeds: int = 3, scenario_seed: int = 0, floor_seed0: int = 1,
                             params: AcceptableSurfaceParams | None = None, out_dir: str | Path | None = None,
-                            progress: Progress | None = None) -> dict:
+                            progress: Progress | None = None) -> AcceptableSurfaceGrid:
     """Acceptable roughness against scaling factor, one curve per exceedance.
 
     With ``out_dir`` every finished (scale, seed) point is written at once (atomically) to
     ``out_dir/points/``; a rerun with the same settings reuses them, so an interrupted grid
     keeps what it finished. Returns ``rows`` (scale, exceedance, median, range, depth gauge,
-    class) and ``points_reused``.
+    class) and ``points_reused`` (:class:`AcceptableSurfaceGrid`).
     """
     from wmds.scenario import urban_parcours
 
@@ -677,12 +1066,14 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
         except OSError as exc:
             raise InputFileError(f"--out {out_dir}: cannot create the folder for the grid's points ({exc.strerror})") from None
     # a finished point is reused only for the same design (its whole content), tyre, scenario,
-    # exceedances and settings; the exact scale is part of each point's key
+    # exceedances and settings; the exact scale is part of each point's key. The key keeps the
+    # spelling "tire" of the points stored before the field was renamed, so they stay reusable.
     design_hash = hashlib.sha256(design.model_dump_json().encode()).hexdigest()[:16]
-    settings = {"design": design.name, "design_sha256": design_hash, "tire": p.tire, "minutes": minutes,
-                "scenario_seed": scenario_seed, "exceedances": es, "params": repr(p)}
+    settings = {"design": design.name, "design_sha256": design_hash, "tire": p.tyre, "minutes": minutes,
+                "scenario_seed": scenario_seed, "exceedances": es,
+                "params": repr(p).replace("AcceptableSurfaceParams(tyre=", "AcceptableSurfaceParams(tire=", 1)}
     motion = None
-    vp = vertical_params(design, p.tire)
+    vp = vertical_params(design, p.tyre)
     relation = _relation(p.waviness)
     rows, reused = [], 0
     total = len(scs) * seeds
@@ -697,7 +1088,7 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
             if path is not None and path.exists():
                 saved = json.loads(path.read_text())
                 if saved.get("settings") == key:
-                    points.append(saved["point"])
+                    points.append(SeedPoint.from_dict(saved["point"]))
                     reused += 1
                     done += 1
                     continue
@@ -709,14 +1100,13 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
                 traj = _trajectory(design, motion, s, p)[1]
             point = _seed_point(design, vp, motion, traj, seed, es, p, None)
             if path is not None:
-                atomic_write_text(path, json.dumps({"settings": key, "point": point}, default=json_default))
+                atomic_write_text(path, json.dumps({"settings": key, "point": point.to_dict()}, default=json_default))
             points.append(point)
             done += 1
             if progress is not None:
                 progress(f"s = {s:g}: seed {seed} done", done / total)
         for e in es:
-            rows.append({"scale": s, **_summarise(points, e, relation)})
-    return {"design": design.name, "tire": p.tire, "waviness": p.waviness, "minutes": minutes, "seeds": seeds,
-            "scales": scs,
-            "exceedances": es, "rows": rows, "points_reused": reused,
-            "asphalt_roughness_coefficient_m3": float(relation.roughness(ASPHALT_DEPTH_GAUGE_M))}
+            rows.append(GridRow(scale=s, **_fields_of(_summarise(points, e, relation))))
+    return AcceptableSurfaceGrid(design=design.name, tyre=p.tyre, waviness=p.waviness, minutes=minutes, seeds=seeds,
+                                 scales=tuple(scs), exceedances=tuple(es), rows=tuple(rows), points_reused=reused,
+                                 asphalt_roughness_coefficient_m3=float(relation.roughness(ASPHALT_DEPTH_GAUGE_M)))

@@ -17,13 +17,16 @@ import math
 import re
 import time
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy import stats
 
 from wmds._errors import ParameterError
 from wmds._io import atomic_write_text, json_default
+from wmds._results import Result, json_field, not_json
 from wmds.design import Design, load_design
 
 DEFAULT_SCALES = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
@@ -61,8 +64,145 @@ def _evaluate_energy():
     return evaluate_energy
 
 
+@dataclass(frozen=True)
+class PowerLawFit(Result):
+    """Result of :func:`power_law_fit`: Q(s) = Q(1) s^p fitted in log-log.
+
+    Attributes
+    ----------
+    slope : float or None
+        The exponent p (None when fewer than two scaling factors are usable).
+    ci95_low, ci95_high : float or None
+        95 % confidence interval of p (Student t with n - D - 1 degrees of freedom; None when
+        there are none left).
+    at_s1 : float or None
+        Geometric mean over drives of the fitted Q_d(1), in the unit of the values.
+    points : int
+        Points n used.
+    drives : int
+        Drives D used.
+    unit : str or None
+        Unit suffix of the quantity (``"mps2"``...); when set, the JSON key of ``at_s1`` carries
+        it (``at_s1_mps2``) and comes last, as the scaling study writes its fits.
+    """
+
+    slope: float | None
+    ci95_low: float | None
+    ci95_high: float | None
+    at_s1: float | None
+    points: int
+    drives: int
+    unit: str | None = not_json(default=None)
+
+    def to_dict(self) -> dict[str, Any]:
+        out = super().to_dict()
+        if self.unit is not None:
+            out[f"at_s1_{self.unit}"] = out.pop("at_s1")
+        return out
+
+
+@dataclass(frozen=True)
+class Aggregate(Result):
+    """One quantity of the scaling study over drives, aligned with ``scales``.
+
+    Attributes
+    ----------
+    median, mean : tuple of float or None
+        Median and mean over the drives at each scaling factor (None where no drive has it).
+    per_drive : dict of str to tuple of float or None
+        The values of each drive.
+    """
+
+    median: tuple[float | None, ...]
+    mean: tuple[float | None, ...]
+    per_drive: dict[str, tuple[float | None, ...]]
+
+
+@dataclass(frozen=True)
+class PowerScaling(Result):
+    """Peak power and energy per hour versus s (:data:`POWER_QUANTITIES`).
+
+    Attributes
+    ----------
+    peak_power_w : Aggregate, W
+    energy_per_hour_kwh : Aggregate, kWh/h
+    slopes : dict of str to PowerLawFit
+        Keys ``peak_power``, ``energy_per_hour``.
+    """
+
+    peak_power_w: Aggregate
+    energy_per_hour_kwh: Aggregate
+    slopes: dict[str, PowerLawFit]
+
+
+@dataclass(frozen=True)
+class ScalingStudy(Result):
+    """Result of :func:`scaling_study`; ``to_dict()`` is ``scaling.json`` and the ``--json`` output.
+
+    Attributes
+    ----------
+    design : str
+        Design name.
+    scales : tuple of float
+        Scaling factors, sorted.
+    drives : tuple of str
+        Drive names (``urban-seed<N>`` or the scenarios' names).
+    accel_max_mps2, accel_q90_mps2, accel_mean_mps2 : Aggregate, m/s^2
+        Maximum, 90 % quantile and mean of the platform's |a|.
+    speed_max_mps, speed_q90_mps, speed_mean_mps : Aggregate, m/s
+        The same of its |v|.
+    cmd_accel_max_mps2, cmd_accel_q90_mps2, cmd_accel_mean_mps2 : Aggregate, m/s^2
+        The same of the MCA's command (kinematic, before platform dynamics).
+    tracking_rms_mps2 : Aggregate, m/s^2
+        Tracking error of each run.
+    max_distance_from_origin_m : Aggregate, m
+    max_friction_utilisation : Aggregate
+    slopes : dict of str to PowerLawFit
+        Fits of the platform quantities (keys of :data:`QUANTITIES`).
+    command_slopes : dict of str to PowerLawFit
+        Fits of the command (keys of :data:`COMMAND_QUANTITIES`).
+    power : PowerScaling or None
+        None when ``wmds.powertrain`` is not available.
+    power_note : str or None
+        Why ``power`` is None (left out of the JSON otherwise).
+    points_computed, points_reused : int
+        (drive, scale) points simulated and read back from ``out_dir/points/``.
+    record_rate_hz : dict of str to float, Hz
+        Recording rate of the platform per drive.
+    elapsed_s : float, s
+        Wall time.
+    points : dict of (str, float) to dict
+        The values of every (drive, scale) point (not in the JSON; ``scaling.csv`` has them).
+    """
+
+    design: str
+    scales: tuple[float, ...]
+    drives: tuple[str, ...]
+    accel_max_mps2: Aggregate
+    accel_q90_mps2: Aggregate
+    accel_mean_mps2: Aggregate
+    speed_max_mps: Aggregate
+    speed_q90_mps: Aggregate
+    speed_mean_mps: Aggregate
+    cmd_accel_max_mps2: Aggregate
+    cmd_accel_q90_mps2: Aggregate
+    cmd_accel_mean_mps2: Aggregate
+    tracking_rms_mps2: Aggregate
+    max_distance_from_origin_m: Aggregate
+    max_friction_utilisation: Aggregate
+    slopes: dict[str, PowerLawFit]
+    command_slopes: dict[str, PowerLawFit]
+    power: PowerScaling | None
+    power_note: str | None = json_field(omit_if_none=True)
+    points_computed: int
+    points_reused: int
+    record_rate_hz: dict[str, float]
+    elapsed_s: float
+    points: dict[tuple[str, float], dict[str, float]] = not_json(repr=False)
+
+
 def power_law_fit(scales: Sequence[float], values: Sequence[float],
-                  drives: Sequence[object] | None = None) -> dict:
+                  drives: Sequence[object] | None = None) -> PowerLawFit:
     """Fit Q(s) = Q_d(1) s^p by least squares on ln Q = c_d + p ln s.
 
     Each drive d gets its own intercept c_d (drives differ in level), all share the exponent p.
@@ -79,7 +219,7 @@ def power_law_fit(scales: Sequence[float], values: Sequence[float],
 
     Returns
     -------
-    dict
+    PowerLawFit
         ``slope`` p, ``ci95_low``/``ci95_high`` (Student t with n - D - 1 degrees of freedom;
         None when there are none left), ``at_s1`` (geometric mean over drives of the fitted
         Q_d(1), in the unit of ``values``), ``points`` n and ``drives`` D used. ``slope`` and
@@ -99,27 +239,24 @@ def power_law_fit(scales: Sequence[float], values: Sequence[float],
         xd[g == k] -= x[g == k].mean()
         yd[g == k] -= y[g == k].mean()
     sxx = float(xd @ xd)
-    out = {"slope": None, "ci95_low": None, "ci95_high": None, "at_s1": None,
-           "points": int(x.size), "drives": int(groups.size)}
+    out = PowerLawFit(slope=None, ci95_low=None, ci95_high=None, at_s1=None, points=int(x.size),
+                      drives=int(groups.size))
     if sxx <= 1e-24:
         return out
     p = float(xd @ yd) / sxx
     c = np.array([y[g == k].mean() - p * x[g == k].mean() for k in groups])
-    out.update(slope=p, at_s1=float(np.exp(c.mean())))
+    out = replace(out, slope=p, at_s1=float(np.exp(c.mean())))
     dof = x.size - groups.size - 1
     if dof >= 1:
         resid = yd - p * xd
         half = float(stats.t.ppf(0.975, dof)) * math.sqrt(float(resid @ resid) / dof / sxx)
-        out.update(ci95_low=p - half, ci95_high=p + half)
+        out = replace(out, ci95_low=p - half, ci95_high=p + half)
     return out
 
 
-def _with_unit(value_key: str, fit: dict) -> dict:
-    """A fit with ``at_s1`` renamed to carry the quantity's unit (e.g. ``at_s1_mps2``)."""
-    unit = value_key.rsplit("_", 1)[1]
-    fit = dict(fit)
-    fit[f"at_s1_{unit}"] = fit.pop("at_s1")
-    return fit
+def _with_unit(value_key: str, fit: PowerLawFit) -> PowerLawFit:
+    """A fit whose ``at_s1`` carries the quantity's unit in the JSON (e.g. ``at_s1_mps2``)."""
+    return replace(fit, unit=value_key.rsplit("_", 1)[1])
 
 
 def _magnitude_stats(prefix: str, x: np.ndarray, y: np.ndarray, unit: str) -> dict:
@@ -138,11 +275,11 @@ def _run_point(design: Design, motion, scale: float, record_every: int, energy) 
         **_magnitude_stats("accel", ch["a_x_mps2"], ch["a_y_mps2"], "mps2"),
         **_magnitude_stats("speed", ch["v_x_mps"], ch["v_y_mps"], "mps"),
         **_magnitude_stats("cmd_accel", run.mca["a_cmd_x_mps2"], run.mca["a_cmd_y_mps2"], "mps2"),
-        "tracking_rms_mps2": run.summary["tracking_rms_mps2"],
-        "max_distance_from_origin_m": run.summary["max_distance_from_origin_m"],
-        "max_friction_utilisation": run.summary["max_friction_utilisation"],
-        "duration_s": run.summary["duration_s"],
-        "dt_s": run.summary["dt_s"],
+        "tracking_rms_mps2": run.summary.tracking_rms_mps2,
+        "max_distance_from_origin_m": run.summary.max_distance_from_origin_m,
+        "max_friction_utilisation": run.summary.max_friction_utilisation,
+        "duration_s": run.summary.duration_s,
+        "dt_s": run.summary.dt_s,
     }
     if energy is not None:
         summ = energy(design, run.platform, mca=run.mca).summary
@@ -210,17 +347,17 @@ def _drives(minutes: float, seeds, motions) -> list[tuple[str, dict, Callable[[]
              lambda s=s: urban_parcours(float(minutes), seed=s)) for s in seed_list]
 
 
-def _aggregate(points: dict, drives: list[str], scales: list[float], key: str) -> dict:
-    per_drive = {d: [points[d, s].get(key) for s in scales] for d in drives}
+def _aggregate(points: dict, drives: list[str], scales: list[float], key: str) -> Aggregate:
+    per_drive = {d: tuple(points[d, s].get(key) for s in scales) for d in drives}
     med, mean = [], []
     for j in range(len(scales)):
         col = [per_drive[d][j] for d in drives if per_drive[d][j] is not None]
         med.append(float(np.median(col)) if col else None)
         mean.append(float(np.mean(col)) if col else None)
-    return {"median": med, "mean": mean, "per_drive": per_drive}
+    return Aggregate(median=tuple(med), mean=tuple(mean), per_drive=per_drive)
 
 
-def _fits(points: dict, drives: list[str], scales: list[float], table: dict) -> dict:
+def _fits(points: dict, drives: list[str], scales: list[float], table: dict) -> dict[str, PowerLawFit]:
     out = {}
     for name, key in table.items():
         rows = [(s, points[d, s][key], d) for d in drives for s in scales if key in points[d, s]]
@@ -239,7 +376,7 @@ def scaling_study(
     out_dir: str | Path | None = None,
     progress: Callable[[int, int, str], None] | None = None,
     record_every: int = 10,
-) -> dict:
+) -> ScalingStudy:
     """Run the scaling study and fit power laws Q(s) = Q(1) s^p.
 
     Parameters
@@ -259,7 +396,9 @@ def scaling_study(
         Each finished (drive, scale) point is written atomically to
         ``out_dir/points/<drive>__s<scale>.json`` and reused by a later call with the same
         design, drive, scale, ``record_every`` and powertrain availability (not the code: after
-        updating wmds use a fresh folder); an interrupted study keeps what it finished.
+        updating wmds use a fresh folder); an interrupted study keeps what it finished. At the
+        end ``scaling.json`` and ``scaling.csv`` are written there (the figure, ``scaling.png``,
+        is drawn by the caller: ``wmds.report.write_scaling_figure``).
     progress : callable, optional
         ``progress(done, total, label)`` after each point (also reused ones).
     record_every : int
@@ -269,16 +408,16 @@ def scaling_study(
 
     Returns
     -------
-    dict
-        JSON-ready: ``design``, ``scales``, ``drives``; for each quantity key of
-        :data:`QUANTITIES`, :data:`COMMAND_QUANTITIES` and further ``tracking_rms_mps2``,
-        ``max_distance_from_origin_m``, ``max_friction_utilisation``: ``{"median": [...],
-        "mean": [...], "per_drive": {drive: [...]}}`` aligned with ``scales``; ``slopes`` (keys
-        of :data:`QUANTITIES`) and ``command_slopes`` (keys of :data:`COMMAND_QUANTITIES`), each
-        from :func:`power_law_fit` with ``at_s1`` carrying the unit (``at_s1_mps2``); ``power``:
-        ``peak_power_w``, ``energy_per_hour_kwh`` aggregates and their ``slopes``, or None when
-        ``wmds.powertrain`` is not available (``power_note`` says so); ``points_computed``,
-        ``points_reused``, ``record_rate_hz`` and ``elapsed_s``.
+    ScalingStudy
+        ``design``, ``scales``, ``drives``; for each quantity key of :data:`QUANTITIES`,
+        :data:`COMMAND_QUANTITIES` and further ``tracking_rms_mps2``,
+        ``max_distance_from_origin_m``, ``max_friction_utilisation``: an :class:`Aggregate`
+        (``median``, ``mean``, ``per_drive``) aligned with ``scales``; ``slopes`` (keys of
+        :data:`QUANTITIES`) and ``command_slopes`` (keys of :data:`COMMAND_QUANTITIES`), each a
+        :class:`PowerLawFit` whose ``at_s1`` carries the unit in the JSON (``at_s1_mps2``);
+        ``power``: ``peak_power_w``, ``energy_per_hour_kwh`` aggregates and their ``slopes``, or
+        None when ``wmds.powertrain`` is not available (``power_note`` says so);
+        ``points_computed``, ``points_reused``, ``record_rate_hz`` and ``elapsed_s``.
     """
     t0 = time.perf_counter()
     if isinstance(design, (str, Path)):
@@ -324,32 +463,34 @@ def scaling_study(
         del motion
 
     names = [d[0] for d in drives]
-    result: dict = {"design": design.name, "scales": scale_list, "drives": names}
-    for key in [*QUANTITIES.values(), *COMMAND_QUANTITIES.values(), "tracking_rms_mps2",
-                "max_distance_from_origin_m", "max_friction_utilisation"]:
-        result[key] = _aggregate(points, names, scale_list, key)
-    result["slopes"] = _fits(points, names, scale_list, QUANTITIES)
-    result["command_slopes"] = _fits(points, names, scale_list, COMMAND_QUANTITIES)
+    aggregates = {key: _aggregate(points, names, scale_list, key)
+                  for key in [*QUANTITIES.values(), *COMMAND_QUANTITIES.values(), "tracking_rms_mps2",
+                              "max_distance_from_origin_m", "max_friction_utilisation"]}
     have_power = all("peak_power_w" in v for v in points.values())
+    power, power_note = None, None
     if have_power:
-        result["power"] = {**{k: _aggregate(points, names, scale_list, k) for k in POWER_QUANTITIES.values()},
-                           "slopes": _fits(points, names, scale_list, POWER_QUANTITIES)}
+        power = PowerScaling(**{k: _aggregate(points, names, scale_list, k) for k in POWER_QUANTITIES.values()},
+                             slopes=_fits(points, names, scale_list, POWER_QUANTITIES))
     else:
-        result["power"] = None
-        result["power_note"] = ("wmds.powertrain is not available in this installation; peak power and "
-                                "energy per hour were not computed")
-    result["points_computed"] = computed
-    result["points_reused"] = reused
-    result["record_rate_hz"] = {d: 1.0 / (record_every * points[d, scale_list[0]]["dt_s"]) for d in names}
-    result["elapsed_s"] = time.perf_counter() - t0
+        power_note = ("wmds.powertrain is not available in this installation; peak power and "
+                      "energy per hour were not computed")
+    result = ScalingStudy(
+        design=design.name, scales=tuple(scale_list), drives=tuple(names), **aggregates,
+        slopes=_fits(points, names, scale_list, QUANTITIES),
+        command_slopes=_fits(points, names, scale_list, COMMAND_QUANTITIES),
+        power=power, power_note=power_note, points_computed=computed, points_reused=reused,
+        record_rate_hz={d: 1.0 / (record_every * points[d, scale_list[0]]["dt_s"]) for d in names},
+        elapsed_s=time.perf_counter() - t0, points=points)
     if out_dir is not None:
-        _write_outputs(Path(out_dir), result, points)
+        _write_outputs(Path(out_dir), result)
     return result
 
 
-def _write_outputs(out_dir: Path, result: dict, points: dict) -> None:
-    """``scaling.json``, ``scaling.csv`` (one row per drive and scale) and ``scaling.png``."""
-    atomic_write_text(out_dir / "scaling.json", json.dumps(result, indent=2, default=json_default) + "\n")
+def _write_outputs(out_dir: Path, result: ScalingStudy) -> None:
+    """``scaling.json`` and ``scaling.csv`` (one row per drive and scale)."""
+    points = result.points
+    atomic_write_text(out_dir / "scaling.json",
+                      json.dumps(result.to_dict(), indent=2, default=json_default) + "\n")
     columns = sorted({k for v in points.values() for k in v})
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
@@ -357,12 +498,3 @@ def _write_outputs(out_dir: Path, result: dict, points: dict) -> None:
     for (drive, s), values in points.items():
         writer.writerow([drive, s, *(repr(values[c]) if c in values else "" for c in columns)])
     atomic_write_text(out_dir / "scaling.csv", buf.getvalue())
-    import matplotlib.pyplot as plt
-
-    from wmds._io import atomic_path
-    from wmds.report._figures_scaling import scaling_figure
-
-    fig = scaling_figure(result)
-    with atomic_path(out_dir / "scaling.png") as tmp:
-        fig.savefig(tmp, dpi=110)
-    plt.close(fig)

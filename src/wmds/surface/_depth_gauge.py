@@ -12,8 +12,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
 from wmds._errors import ParameterError
+from wmds.surface._depth_gauge_kernels import chord_depths, straightedge_depths
 from wmds.surface._iso8608 import _check_roughness, _check_waviness, class_roughness
-from wmds.surface._kernels import chord_depths, straightedge_depths
 from wmds.surface._profile import _positive, generate_profile
 
 DEPTH_GAUGE_METHODS = ("chord", "straightedge")

@@ -33,6 +33,7 @@ from scipy import signal, special
 from wmds._errors import ParameterError
 from wmds._io import check_time_vector
 from wmds.surface._iso8608 import ISO8608_BAND_CYCLES_PER_M, iso8608_class
+from wmds.surface._profile import _as_profile
 
 WINDOW = "hann"
 OVERLAP = 0.5
@@ -163,12 +164,7 @@ def analyze_profile(
         Bad band or options; a record too short or too coarse for a fit over at least two octaves
         with 16 bins (the message says what length or spacing is needed).
     """
-    x = np.asarray(x_m, dtype=float)
-    z = np.asarray(z_m, dtype=float)
-    if x.ndim != 1 or z.shape != x.shape:
-        raise ParameterError(
-            f"x_m and z_m must be 1-D arrays of equal length; got shapes {x.shape} and {z.shape}."
-        )
+    x, z = _as_profile(x_m, z_m)
     if not np.all(np.isfinite(x)):
         raise ParameterError("x_m must be finite everywhere; gaps belong in z_m (as NaN).")
     dx = check_time_vector(x, source="x_m (profile positions)")

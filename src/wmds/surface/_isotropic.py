@@ -39,9 +39,7 @@ from numpy.typing import ArrayLike
 from scipy import special
 
 from wmds._errors import ParameterError
-
-OMEGA0_RAD_M = 1.0
-"""Reference spatial circular frequency Omega0 of ISO 8608 / Braun, rad/m."""
+from wmds.surface._iso8608 import OMEGA0
 
 
 def _check_shape_parameters(
@@ -75,34 +73,6 @@ def power_law_constant(waviness: float) -> float:
     """
     w = float(waviness)
     return math.exp(math.lgamma((w + 1.0) / 2.0) - math.lgamma(w / 2.0)) / (2.0 * math.sqrt(math.pi))
-
-
-def phi_1d(
-    omega: ArrayLike,
-    roughness_coefficient: float,
-    waviness: float = 2.0,
-    *,
-    plateau_alpha: float | None = None,
-) -> np.ndarray:
-    """One-sided 1-D displacement PSD Phi_h(Omega), m^3 (private helper of the 2-D work).
-
-    Parameters
-    ----------
-    omega : array_like, rad/m
-        Spatial circular frequency, >= 0.
-    roughness_coefficient : float, m^3
-        Phi_h(Omega0).
-    waviness : float
-        w.
-    plateau_alpha : float or None, rad/m
-        Corner of the plateau form (w = 2 only); None for the pure power law.
-    """
-    _check_shape_parameters(roughness_coefficient, waviness, plateau_alpha)
-    om = np.asarray(omega, dtype=float)
-    with np.errstate(divide="ignore"):
-        if plateau_alpha is None:
-            return roughness_coefficient * (om / OMEGA0_RAD_M) ** (-waviness)
-        return roughness_coefficient * OMEGA0_RAD_M**2 / (plateau_alpha**2 + om**2)
 
 
 def isotropic_psd_2d(
@@ -150,9 +120,9 @@ def isotropic_psd_2d(
         raise ParameterError("k must be finite and >= 0 rad/m.")
     with np.errstate(divide="ignore"):
         if plateau_alpha is None:
-            c = power_law_constant(waviness) * OMEGA0_RAD_M**waviness
+            c = power_law_constant(waviness) * OMEGA0**waviness
             return roughness_coefficient * c * kk ** (-(waviness + 1.0))
-        return roughness_coefficient * OMEGA0_RAD_M**2 / (4.0 * (plateau_alpha**2 + kk**2) ** 1.5)
+        return roughness_coefficient * OMEGA0**2 / (4.0 * (plateau_alpha**2 + kk**2) ** 1.5)
 
 
 def matern_correlation(x: np.ndarray, nu: float) -> np.ndarray:

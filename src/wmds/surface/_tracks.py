@@ -1,26 +1,35 @@
-"""Floor heights under the wheels by sampling along each contact point's path (hour-long runs).
+"""Floor heights under the wheels: a surface sampled at the contact points of a moving platform.
 
-:func:`wheel_track_heights` evaluates the surface at every time sample. At 1 kHz a platform moving
-at 1 m/s advances 1 mm per sample, far finer than the surface's shortest wavelength, so most of
-those evaluations are redundant. :func:`path_track_heights` samples the surface once per
-``spacing_m`` of travelled path of each contact point (nothing while it stands still) and
-interpolates heights to the time samples with a cubic Hermite spline in arc length that uses the
-exact slope along the path. For the default floor (shortest wavelength 2 cm) and spacing (5 mm)
-the interpolation error of the shortest wave is below 2 % of its amplitude (cubic Hermite:
-about (k h)^4 / 384 at k h = pi / 2) and far smaller for the longer waves that carry the energy.
+Both samplers take any object with ``sample(x, y) -> (z, dz_dx, dz_dy)`` (:class:`SurfaceField`,
+:class:`GridSurface`) and return the heights ``h_i(t)`` under the wheels and their rates.
+
+* :func:`wheel_track_heights` evaluates the surface at every time sample (point contact, or a
+  moving average over a contact length along the direction of travel).
+* :func:`path_track_heights` is for hour-long runs. At 1 kHz a platform moving at 1 m/s advances
+  1 mm per sample, far finer than the surface's shortest wavelength, so most of the evaluations
+  of :func:`wheel_track_heights` are redundant. It samples the surface once per ``spacing_m`` of
+  travelled path of each contact point (nothing while it stands still) and interpolates heights
+  to the time samples with a cubic Hermite spline in arc length that uses the exact slope along
+  the path. For the default floor (shortest wavelength 2 cm) and spacing (5 mm) the
+  interpolation error of the shortest wave is below 2 % of its amplitude (cubic Hermite: about
+  (k h)^4 / 384 at k h = pi / 2) and far smaller for the longer waves that carry the energy.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.interpolate import CubicHermiteSpline
 
 from wmds._errors import ParameterError
+from wmds._validate import increasing
 
+DEFAULT_CONTACT_SPACING_M = 0.005
+"""[chosen] Spacing of the sample points of the contact-length moving average, m."""
 DEFAULT_PATH_SPACING_M = 0.005
 """[chosen] Arc-length step of :func:`path_track_heights`: a quarter of the default surface's
 shortest wavelength (2 cm)."""
@@ -28,8 +37,142 @@ shortest wavelength (2 cm)."""
 _CHUNK = 200_000
 
 
+class _Sampler(Protocol):
+    def sample(self, x_m: ArrayLike, y_m: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+
+
+def _check_pose(
+    t_s: ArrayLike, x_m: ArrayLike, y_m: ArrayLike, psi_rad: ArrayLike, wheel_positions_m: ArrayLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Checked time, pose (x, y, psi) and wheel positions of the track samplers, as float arrays."""
+    t = increasing(t_s, name="t_s")
+    pose = []
+    for name, a in (("x_m", x_m), ("y_m", y_m), ("psi_rad", psi_rad)):
+        arr = np.asarray(a, dtype=float)
+        if arr.shape != t.shape:
+            raise ParameterError(f"{name} has shape {arr.shape}; expected {t.shape} like t_s.")
+        if not np.all(np.isfinite(arr)):
+            raise ParameterError(f"{name} has NaN or infinite values.")
+        pose.append(arr)
+    px, py, psi = pose
+    wheels = np.asarray(wheel_positions_m, dtype=float)
+    if wheels.ndim != 2 or wheels.shape[1] != 2 or wheels.shape[0] < 1:
+        raise ParameterError(
+            f"wheel_positions_m has shape {wheels.shape}; expected (n_wheels, 2) in the platform frame."
+        )
+    if not np.all(np.isfinite(wheels)):
+        raise ParameterError("wheel_positions_m has NaN or infinite values.")
+    return t, px, py, psi, wheels
+
+
+def wheel_track_heights(
+    field: _Sampler,
+    t_s: ArrayLike,
+    x_m: ArrayLike,
+    y_m: ArrayLike,
+    psi_rad: ArrayLike,
+    wheel_positions_m: ArrayLike,
+    *,
+    contact_length_m: float = 0.0,
+    contact_spacing_m: float = DEFAULT_CONTACT_SPACING_M,
+    v_x_mps: ArrayLike | None = None,
+    v_y_mps: ArrayLike | None = None,
+    yaw_rate_radps: ArrayLike | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Vertical excitation h_i(t) under each wheel and its time derivative.
+
+    The contact point of wheel i is ``p_i = (x, y) + R(psi) r_i`` in the earth frame E, with
+    ``r_i`` its position in the platform frame P (ISO 8855: x forward, y left, psi about z up,
+    counter-clockwise positive). Its velocity is ``v_i = (vx, vy) + psi_dot e_z x R(psi) r_i``
+    and ``dh_i/dt = grad z(p_i) . v_i``, which also covers rotation in place.
+
+    Parameters
+    ----------
+    field : SurfaceField or any object with ``sample(x, y) -> (z, dz_dx, dz_dy)``
+        The driving surface.
+    t_s : array_like (n_t,), s
+        Strictly increasing time.
+    x_m, y_m : array_like (n_t,), m
+        Platform reference point in E.
+    psi_rad : array_like (n_t,), rad
+        Platform yaw (may be wrapped; it is unwrapped for the yaw rate).
+    wheel_positions_m : array_like (n_wheels, 2), m
+        Contact points in the platform frame P.
+    contact_length_m : float, m
+        0 (default): point contact, as in the theses. > 0: moving average of the heights over
+        this length along the direction of travel of each contact point (for sensitivity
+        studies); when a contact point stands still the platform's x axis is used.
+    contact_spacing_m : float, m
+        [chosen] 0.005: spacing of the averaging points (at least two are used).
+    v_x_mps, v_y_mps, yaw_rate_radps : array_like (n_t,), optional
+        Velocities of the reference point in E (m/s) and yaw rate (rad/s); by default
+        second-order finite differences of the pose over ``t_s``.
+
+    Returns
+    -------
+    h : ndarray (n_t, n_wheels), m
+        Heights under the wheels.
+    dh_dt : ndarray (n_t, n_wheels), m/s
+        Their time derivatives.
+
+    Raises
+    ------
+    ParameterError
+        Wrong shapes, non-finite values, non-increasing time, negative contact length.
+    """
+    t, px, py, psi, wheels = _check_pose(t_s, x_m, y_m, psi_rad, wheel_positions_m)
+    if not np.isfinite(contact_length_m) or contact_length_m < 0.0:
+        raise ParameterError(f"contact_length_m = {contact_length_m!r}: must be finite and >= 0.")
+    if not np.isfinite(contact_spacing_m) or contact_spacing_m <= 0.0:
+        raise ParameterError(f"contact_spacing_m = {contact_spacing_m!r}: must be finite and > 0.")
+
+    edge = 2 if t.size >= 3 else 1
+
+    def rate(given: ArrayLike | None, name: str, signal: np.ndarray) -> np.ndarray:
+        if given is None:  # second-order finite differences of the pose
+            return np.gradient(signal, t, edge_order=edge)
+        arr = np.asarray(given, dtype=float)
+        if arr.shape != t.shape or not np.all(np.isfinite(arr)):
+            raise ParameterError(f"{name} must be finite and shaped like t_s {t.shape}.")
+        return arr
+
+    vx = rate(v_x_mps, "v_x_mps", px)
+    vy = rate(v_y_mps, "v_y_mps", py)
+    r = rate(yaw_rate_radps, "yaw_rate_radps", np.unwrap(psi))
+
+    c, s = np.cos(psi)[:, None], np.sin(psi)[:, None]
+    rx = c * wheels[None, :, 0] - s * wheels[None, :, 1]  # R(psi) r_i in E, (n_t, n_w)
+    ry = s * wheels[None, :, 0] + c * wheels[None, :, 1]
+    cx = px[:, None] + rx
+    cy = py[:, None] + ry
+    vcx = vx[:, None] - r[:, None] * ry
+    vcy = vy[:, None] + r[:, None] * rx
+    if contact_length_m == 0.0:
+        z, zx, zy = field.sample(cx, cy)
+        return np.asarray(z), np.asarray(zx) * vcx + np.asarray(zy) * vcy
+
+    # moving average along the direction of travel of each contact point
+    speed = np.hypot(vcx, vcy)
+    still = speed < 1e-9
+    chi = np.where(still, np.broadcast_to(psi[:, None], speed.shape), np.arctan2(vcy, vcx))
+    chi = np.unwrap(chi, axis=0)
+    chi_dot = np.gradient(chi, t, axis=0, edge_order=edge)
+    ex, ey = np.cos(chi), np.sin(chi)
+    n_c = max(2, math.ceil(contact_length_m / contact_spacing_m))
+    offs = (np.arange(n_c) + 0.5) / n_c * contact_length_m - 0.5 * contact_length_m  # (n_c,)
+    sx = cx[..., None] + offs * ex[..., None]
+    sy = cy[..., None] + offs * ey[..., None]
+    z, zx, zy = field.sample(sx, sy)
+    # velocity of each averaging point: v_i + s chi_dot e_z x e
+    wx = vcx[..., None] - offs * chi_dot[..., None] * ey[..., None]
+    wy = vcy[..., None] + offs * chi_dot[..., None] * ex[..., None]
+    h = np.asarray(z).mean(axis=-1)
+    dh = (np.asarray(zx) * wx + np.asarray(zy) * wy).mean(axis=-1)
+    return h, dh
+
+
 def path_track_heights(
-    field,
+    field: _Sampler,
     t_s: ArrayLike,
     x_m: ArrayLike,
     y_m: ArrayLike,
@@ -66,19 +209,7 @@ def path_track_heights(
     h : ndarray (n, n_wheels), m
     dh_dt : ndarray (n, n_wheels), m/s
     """
-    t = np.asarray(t_s, dtype=float)
-    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0.0):
-        raise ParameterError("t_s must be finite, 1-D, strictly increasing, with at least two samples.")
-    pose = []
-    for name, a in (("x_m", x_m), ("y_m", y_m), ("psi_rad", psi_rad)):
-        arr = np.asarray(a, dtype=float)
-        if arr.shape != t.shape or not np.all(np.isfinite(arr)):
-            raise ParameterError(f"{name} must be finite and shaped like t_s {t.shape}.")
-        pose.append(arr)
-    px, py, psi = pose
-    wheels = np.asarray(wheel_positions_m, dtype=float)
-    if wheels.ndim != 2 or wheels.shape[1] != 2 or wheels.shape[0] < 1 or not np.all(np.isfinite(wheels)):
-        raise ParameterError(f"wheel_positions_m has shape {wheels.shape}; expected finite (n_wheels, 2) in P.")
+    t, px, py, psi, wheels = _check_pose(t_s, x_m, y_m, psi_rad, wheel_positions_m)
     if not (math.isfinite(spacing_m) and spacing_m > 0.0):
         raise ParameterError(f"spacing_m = {spacing_m!r}: must be a positive length in m.")
 

@@ -444,3 +444,25 @@ def constant_torque_run(p, fz, torque, speed, dt, inertia, omega0, u0, sigma_min
             u = _relax_one(u, speed - omega * re, speed, sx, h, kappa_max * sx)
         fx_out[k] = acc / substeps
     return omega, u
+
+
+@njit(cache=True)
+def rolling_vertical_force(c1, c2, rho, static_load, static_deflection, damping, contact_loss,
+                           delta, delta_dot):  # pragma: no cover - jitted
+    """Vertical force of a rolling tyre, N (``_vertical.VerticalCharacteristic``'s rolling law).
+
+    F = F_s + rho [F(d_s + delta) - F(d_s)] + d delta_dot with the static law
+    F(x) = c1 x^2 + c2 x, continued below x = 0 by its tangent c2 x (the quadratic would turn up
+    again there); ``delta`` is the additional deflection from the static point, m. With
+    ``contact_loss`` (non-zero) the force is clipped at zero: the tyre cannot pull. With rho < 1
+    the rolling force reaches zero only at a total deflection below zero,
+    -(1 - rho) F_s / (rho c2): the rolling characteristic is the reduced-stiffness law about the
+    static point, not the static law itself.
+    """
+    ds = static_deflection
+    d_tot = ds + delta
+    f_tot = c1 * d_tot * d_tot + c2 * d_tot if d_tot > 0.0 else c2 * d_tot
+    f = static_load + rho * (f_tot - (c1 * ds * ds + c2 * ds)) + damping * delta_dot
+    if contact_loss != 0.0 and f < 0.0:
+        return 0.0
+    return f

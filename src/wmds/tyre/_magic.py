@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 from wmds._errors import InputFileError, ParameterError
 from wmds.tyre._kernels import PARAMETER_DEFAULTS, PARAMETER_INDEX, PARAMETER_NAMES, mf52_eval
 from wmds.tyre._tir import read_tir
+from wmds.tyre._vertical import VerticalCharacteristic
 
 _OUTPUTS = ("Fx", "Fy", "Mz", "Mx", "My", "Kxk", "Kya", "sigmax", "sigmay", "Re", "mux", "muy")
 
@@ -157,7 +158,7 @@ class MagicFormula:
             factor = float(tyre.peak_friction) / base[peak]
             if abs(factor - 1.0) > 1e-12:
                 changes[scale] = base[scale] * factor
-        cz = tyre.vertical_stiffness_datasheet_npm or tyre.linearised_stiffness_npm(base["FNOMIN"])
+        cz = tyre.vertical_stiffness_datasheet_npm or VerticalCharacteristic.of(tyre).stiffness_npm(base["FNOMIN"])
         if cz != base["VERTICAL_STIFFNESS"]:
             changes["VERTICAL_STIFFNESS"] = float(cz)
         if not changes:

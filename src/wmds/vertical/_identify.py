@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike
 from scipy import signal
 
 from wmds._errors import ParameterError
+from wmds.tyre import VerticalCharacteristic
 
 
 @dataclass(frozen=True)
@@ -34,9 +35,7 @@ class StaticFit:
 
     def linearised_stiffness_npm(self, load_n: float) -> float:
         """dF/dd at the deflection that carries ``load_n``, N/m."""
-        c1, c2 = self.c1_npm2, self.c2_npm
-        d = load_n / c2 if c1 == 0 else (-c2 + math.sqrt(c2 * c2 + 4 * c1 * load_n)) / (2 * c1)
-        return 2 * c1 * d + c2
+        return VerticalCharacteristic(self.c1_npm2, self.c2_npm).stiffness_npm(load_n)
 
 
 def fit_static_characteristic(deflection_m: ArrayLike, force_n: ArrayLike) -> StaticFit:

@@ -1,105 +1,154 @@
-"""numba kernel of the nonlinear tyre-sprung vertical model (fixed-step RK4)."""
+"""numba kernel of the nonlinear tyre-sprung vertical model (fixed-step RK4).
+
+Arrays (layouts defined once here, used by the packer ``VerticalParams.as_array``, the state
+class ``VerticalState`` and this kernel alike):
+
+- ``p``: :data:`PAR` (body, tyre law per wheel unit, contact points in P);
+- ``st``: :data:`STATE`: the body's degrees of freedom from static equilibrium and their rates,
+  plus the last input sample consumed (the integrator interpolates linearly between samples, so a
+  chunked run needs it);
+- ``out``: one row per input sample, columns :data:`OUT`.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-# parameter array layout (VerticalParams.as_array)
-_M, _JX, _JY, _C1, _C2, _RHO, _D, _FS, _DS, _X0, _Y0, _LOSS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 15
+from wmds._layout import layout
+from wmds.tyre import rolling_vertical_force
+
+PAR = layout(
+    "VerticalPar",
+    "mass_kg", "inertia_roll_kgm2", "inertia_pitch_kgm2",
+    "c1_npm2", "c2_npm", "rolling_factor", "damping_nspm", "static_load_n", "static_deflection_m",
+    ("wheel_x_m", 3), ("wheel_y_m", 3),
+    "contact_loss",             # 1: the tyre cannot pull (force clipped at zero)
+)
+STATE = layout(
+    "VerticalStateLayout",
+    "z_m", "pitch_rad", "roll_rad", "z_rate_mps", "pitch_rate_radps", "roll_rate_radps",
+    ("h_m", 3),                 # last floor heights consumed, m
+    ("h_dot_mps", 3),           # their rates (or the slope of the last interval), m/s
+    "started",                  # 1 once a sample has been consumed
+)
+OUT = layout(
+    "VerticalOut",
+    "z_m", "pitch_rad", "roll_rad", "z_rate_mps", "pitch_rate_radps", "roll_rate_radps",
+    "z_acc_mps2", "pitch_acc_radps2", "roll_acc_radps2", ("f_n", 3),
+)
+N_DOF = 6  # z, theta, phi and their rates lead STATE and OUT
 
 
 @njit(cache=True)
-def tyre_force(p, delta, delta_dot):
-    """Vertical tyre force for the additional deflection ``delta`` (m) and its rate, N.
-
-    F = F_s + rho [F(delta_s + delta) - F(delta_s)] + d delta_dot with the static law
-    F(x) = c1 x^2 + c2 x, continued below x = 0 by its tangent c2 x (the quadratic would turn up
-    again there). With contact loss (flag) the force is clipped at zero: the tyre cannot pull
-    (spec: F_i >= 0). With rho < 1 the rolling force reaches zero only at a total deflection
-    below zero, -(1 - rho) F_s / (rho c2): the rolling characteristic is the reduced-stiffness
-    law about the static point, not the static law itself.
-    """
-    ds = p[_DS]
-    c1 = p[_C1]
-    c2 = p[_C2]
-    d_tot = ds + delta
-    f_tot = c1 * d_tot * d_tot + c2 * d_tot if d_tot > 0.0 else c2 * d_tot
-    f = p[_FS] + p[_RHO] * (f_tot - (c1 * ds * ds + c2 * ds)) + p[_D] * delta_dot
-    if p[_LOSS] != 0.0 and f < 0.0:
-        return 0.0
-    return f
+def tyre_force(p, delta, delta_dot):  # pragma: no cover - jitted
+    """Vertical force of one tyre of the model ``p`` for the additional deflection ``delta`` (m)
+    and its rate (m/s), N: :func:`wmds.tyre.rolling_vertical_force` with the model's tyre."""
+    return rolling_vertical_force(p[PAR.c1_npm2], p[PAR.c2_npm], p[PAR.rolling_factor], p[PAR.static_load_n],
+                                  p[PAR.static_deflection_m], p[PAR.damping_nspm], p[PAR.contact_loss],
+                                  delta, delta_dot)
 
 
 @njit(cache=True)
-def _rhs(p, x, h, hd, out, forces):
+def _rhs(p, x, h, hd, out, forces):  # pragma: no cover - jitted
     z, th, ph, zd, thd, phd = x[0], x[1], x[2], x[3], x[4], x[5]
     fz = 0.0
     mth = 0.0
     mph = 0.0
+    fs = p[PAR.static_load_n]
     for i in range(3):
-        xi = p[_X0 + i]
-        yi = p[_Y0 + i]
-        zi = z - xi * th + yi * ph
+        xi = p[PAR.wheel_x_m + i]
+        yi = p[PAR.wheel_y_m + i]
+        zi = z - xi * th + yi * ph  # _geometry.support_map
         zid = zd - xi * thd + yi * phd
         f = tyre_force(p, h[i] - zi, hd[i] - zid)
         forces[i] = f
-        df = f - p[_FS]
+        df = f - fs
         fz += df
         mth -= xi * df
         mph += yi * df
     out[0] = zd
     out[1] = thd
     out[2] = phd
-    out[3] = fz / p[_M]
-    out[4] = mth / p[_JY]
-    out[5] = mph / p[_JX]
+    out[3] = fz / p[PAR.mass_kg]
+    out[4] = mth / p[PAR.inertia_pitch_kgm2]
+    out[5] = mph / p[PAR.inertia_roll_kgm2]
 
 
 @njit(cache=True)
-def vertical_run(p, h, hd, dt, x0, out):
-    """Integrate the model over the floor heights ``h`` and rates ``hd`` (n, 3) with RK4.
+def vertical_run(p, h, hd, slope_rates, dt, st, out):  # pragma: no cover - jitted
+    """Consume the floor heights ``h`` (n, 3) under the wheels, advancing the state ``st`` in place.
 
-    Inputs are linear between samples (midpoints averaged). ``out`` (n, 12) receives per sample
-    z, theta, phi, their rates, their accelerations and the three tyre forces; ``x0`` (6,) is the
-    state at the first sample and is overwritten with the state at the last one (a chunked run
-    continues from there, starting its next chunk with that last sample again).
+    Between samples the input is linear (RK4 midpoints averaged). Rates: the given ``hd`` (n, 3),
+    linear between samples too, or with ``slope_rates`` the exact rate of that piecewise-linear
+    input, the slope (h_k - h_{k-1}) / dt of each interval (the first sample of a run from an
+    initial state then has rate 0, or the rate stored in the state). Row k of ``out`` is the state
+    at sample k, its accelerations and the three tyre forces. A state that has consumed samples
+    steps from its last sample (kept in ``st``) to the first of ``h``; an initial one starts at it.
     """
     n = h.shape[0]
-    x = x0.copy()
-    k1 = np.empty(6)
-    k2 = np.empty(6)
-    k3 = np.empty(6)
-    k4 = np.empty(6)
-    xt = np.empty(6)
+    x = np.empty(N_DOF)
+    for j in range(N_DOF):
+        x[j] = st[j]
+    k1 = np.empty(N_DOF)  # RK4 stages
+    k2 = np.empty(N_DOF)
+    k3 = np.empty(N_DOF)
+    k4 = np.empty(N_DOF)
+    xt = np.empty(N_DOF)
     f = np.empty(3)
+    h0 = np.empty(3)
+    hd0 = np.empty(3)
     hm = np.empty(3)
     hdm = np.empty(3)
+    hn = np.empty(3)
+    hdn = np.empty(3)
+    started = st[STATE.started] != 0.0
+    for j in range(3):
+        h0[j] = st[STATE.h_m + j]
+        hd0[j] = st[STATE.h_dot_mps + j]
+    have_k1 = False  # k1 of the next step is the output evaluation of the last sample (given rates)
     for k in range(n):
-        _rhs(p, x, h[k], hd[k], k1, f)
-        for j in range(6):
-            out[k, j] = x[j]
         for j in range(3):
-            out[k, 6 + j] = k1[3 + j]
-            out[k, 9 + j] = f[j]
-        if k == n - 1:
-            break
-        hn = h[k + 1]
-        hdn = hd[k + 1]
+            hn[j] = h[k, j]
+            if slope_rates:
+                hdn[j] = (hn[j] - h0[j]) / dt if started else hd0[j]
+            else:
+                hdn[j] = hd[k, j]
+        if started:
+            if slope_rates:
+                for j in range(3):
+                    hd0[j] = hdn[j]  # one slope over the whole interval
+                have_k1 = False
+            if not have_k1:
+                _rhs(p, x, h0, hd0, k1, f)
+            for j in range(3):
+                hm[j] = 0.5 * (h0[j] + hn[j])
+                hdm[j] = 0.5 * (hd0[j] + hdn[j])
+            for j in range(N_DOF):
+                xt[j] = x[j] + 0.5 * dt * k1[j]
+            _rhs(p, xt, hm, hdm, k2, f)
+            for j in range(N_DOF):
+                xt[j] = x[j] + 0.5 * dt * k2[j]
+            _rhs(p, xt, hm, hdm, k3, f)
+            for j in range(N_DOF):
+                xt[j] = x[j] + dt * k3[j]
+            _rhs(p, xt, hn, hdn, k4, f)
+            for j in range(N_DOF):
+                x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        _rhs(p, x, hn, hdn, k1, f)
+        have_k1 = True
+        for j in range(N_DOF):
+            out[k, OUT.z_m + j] = x[j]
         for j in range(3):
-            hm[j] = 0.5 * (h[k, j] + hn[j])
-            hdm[j] = 0.5 * (hd[k, j] + hdn[j])
-        for j in range(6):
-            xt[j] = x[j] + 0.5 * dt * k1[j]
-        _rhs(p, xt, hm, hdm, k2, f)
-        for j in range(6):
-            xt[j] = x[j] + 0.5 * dt * k2[j]
-        _rhs(p, xt, hm, hdm, k3, f)
-        for j in range(6):
-            xt[j] = x[j] + dt * k3[j]
-        _rhs(p, xt, hn, hdn, k4, f)
-        for j in range(6):
-            x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-    for j in range(6):
-        x0[j] = x[j]
+            out[k, OUT.z_acc_mps2 + j] = k1[3 + j]
+            out[k, OUT.f_n + j] = f[j]
+            h0[j] = hn[j]
+            hd0[j] = hdn[j]
+        started = True
+    for j in range(N_DOF):
+        st[j] = x[j]
+    for j in range(3):
+        st[STATE.h_m + j] = h0[j]
+        st[STATE.h_dot_mps + j] = hd0[j]
+    st[STATE.started] = 1.0 if started else 0.0
     return out

@@ -32,8 +32,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from wmds._errors import ParameterError
+from wmds._geometry import support_map
+from wmds._validate import signal
 from wmds.design import G, Design
+from wmds.tyre import VerticalCharacteristic
+from wmds.vertical._kernels import PAR
 
 
 @dataclass(frozen=True)
@@ -81,20 +84,17 @@ class VerticalParams:
         ``damping_ratio``: 3 d = 2 zeta sqrt(3 k m).
         """
         p, t = design.platform, design.wheel_unit.tyre
-        n = t.wheels_per_unit
-        c1, c2 = n * t.static_c1_npm2, n * t.static_c2_npm
-        fs = p.mass_kg * G / 3.0
-        ds = _static_deflection(c1, c2, fs)
-        k = t.rolling_stiffness_factor * (2.0 * c1 * ds + c2)
+        ch = VerticalCharacteristic.of(t, per_unit=True)
+        k = ch.rolling_stiffness_npm(p.mass_kg * G / 3.0)
         d = 2.0 * t.damping_ratio * math.sqrt(3.0 * k * p.mass_kg) / 3.0
         return cls(
             mass_kg=p.mass_kg,
             inertia_roll_kgm2=p.inertia_roll_kgm2,
             inertia_pitch_kgm2=p.inertia_pitch_kgm2,
             wheel_positions_m=tuple(map(tuple, p.wheel_positions_m().tolist())),
-            c1_npm2=c1,
-            c2_npm=c2,
-            rolling_factor=t.rolling_stiffness_factor,
+            c1_npm2=ch.c1_npm2,
+            c2_npm=ch.c2_npm,
+            rolling_factor=ch.rolling_factor,
             damping_nspm=d,
             head_position_m=tuple(design.cockpit.head_position_m),
         )
@@ -105,14 +105,19 @@ class VerticalParams:
         return self.mass_kg * self.g / 3.0
 
     @property
+    def characteristic(self) -> VerticalCharacteristic:
+        """The tyre law per wheel unit (static characteristic and rolling factor)."""
+        return VerticalCharacteristic(self.c1_npm2, self.c2_npm, self.rolling_factor)
+
+    @property
     def static_deflection_m(self) -> float:
         """Static deflection delta_s with c1 d^2 + c2 d = F_s, m."""
-        return _static_deflection(self.c1_npm2, self.c2_npm, self.static_load_n)
+        return self.characteristic.deflection_m(self.static_load_n)
 
     @property
     def rolling_stiffness_npm(self) -> float:
         """Linearised rolling stiffness per tyre k = rho (2 c1 delta_s + c2), N/m."""
-        return self.rolling_factor * (2.0 * self.c1_npm2 * self.static_deflection_m + self.c2_npm)
+        return self.characteristic.rolling_stiffness_npm(self.static_load_n)
 
     def linearised(self) -> VerticalParams:
         """The linear tyre: the static characteristic replaced by its tangent at the static load
@@ -120,22 +125,19 @@ class VerticalParams:
         damping and modes, and the same forces for small deflections (its own
         ``static_deflection_m``, F_s over the tangent stiffness, differs from the solid tyre's
         but cancels out of the forces); its response is exactly proportional to the floor."""
-        k_static = 2.0 * self.c1_npm2 * self.static_deflection_m + self.c2_npm
+        k_static = self.characteristic.stiffness_npm(self.static_load_n)
         return replace(self, c1_npm2=0.0, c2_npm=k_static, contact_loss=False)
 
     def as_array(self) -> NDArray[np.float64]:
-        """Flat parameter array of the kernel: m, Jx, Jy, c1, c2, rho, d, F_s, delta_s, x1..3, y1..3,
-        contact-loss flag (1.0 or 0.0)."""
+        """Flat parameter array of the kernel (layout ``_kernels.PAR``)."""
         w = np.asarray(self.wheel_positions_m, float)
-        return np.array([self.mass_kg, self.inertia_roll_kgm2, self.inertia_pitch_kgm2, self.c1_npm2,
-                         self.c2_npm, self.rolling_factor, self.damping_nspm, self.static_load_n,
-                         self.static_deflection_m, *w[:, 0], *w[:, 1], float(self.contact_loss)])
-
-
-def _static_deflection(c1: float, c2: float, load: float) -> float:
-    if c1 == 0.0:
-        return load / c2
-    return (-c2 + math.sqrt(c2 * c2 + 4.0 * c1 * load)) / (2.0 * c1)
+        return PAR.pack(
+            mass_kg=self.mass_kg, inertia_roll_kgm2=self.inertia_roll_kgm2,
+            inertia_pitch_kgm2=self.inertia_pitch_kgm2, c1_npm2=self.c1_npm2, c2_npm=self.c2_npm,
+            rolling_factor=self.rolling_factor, damping_nspm=self.damping_nspm, static_load_n=self.static_load_n,
+            static_deflection_m=self.static_deflection_m, wheel_x_m=w[:, 0], wheel_y_m=w[:, 1],
+            contact_loss=float(self.contact_loss),
+        )
 
 
 @dataclass(frozen=True)
@@ -153,8 +155,7 @@ def linear_matrices(params: VerticalParams) -> tuple[NDArray, NDArray, NDArray]:
     With the wheel-point map T (3 x 3, rows (1, -x_i, y_i)): K = k T^T T, C = d T^T T,
     M = diag(m, J_y, J_x); the floor heights enter as forces T^T (k h + d h').
     """
-    w = np.asarray(params.wheel_positions_m, float)
-    t = np.column_stack([np.ones(3), -w[:, 0], w[:, 1]])
+    t = support_map(params.wheel_positions_m)
     mass = np.diag([params.mass_kg, params.inertia_pitch_kgm2, params.inertia_roll_kgm2])
     ktt = t.T @ t
     return mass, params.damping_nspm * ktt, params.rolling_stiffness_npm * ktt
@@ -190,8 +191,7 @@ def state_space(params: VerticalParams):
     python-control's ``ss`` for transfer functions and frequency responses.
     """
     mass, damp, stiff = linear_matrices(params)
-    w = np.asarray(params.wheel_positions_m, float)
-    t = np.column_stack([np.ones(3), -w[:, 0], w[:, 1]])
+    t = support_map(params.wheel_positions_m)
     minv = np.linalg.inv(mass)
     k, d = params.rolling_stiffness_npm, params.damping_nspm
     a = np.block([[np.zeros((3, 3)), np.eye(3)], [-minv @ stiff, -minv @ damp]])
@@ -224,11 +224,6 @@ def head_acceleration(params: VerticalParams, z_dd: ArrayLike, theta_dd: ArrayLi
     return {"a_x_mps2": ax, "a_y_mps2": ay, "a_z_mps2": az, "pitch_acc_radps2": theta_dd, "roll_acc_radps2": phi_dd}
 
 
-def check_heights(h: ArrayLike, name: str = "h") -> NDArray[np.float64]:
-    """Validate an (n, 3) array of floor heights under the wheels."""
-    arr = np.ascontiguousarray(h, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] != 3:
-        raise ParameterError(f"{name} must have shape (n, 3): one column per wheel")
-    if not np.all(np.isfinite(arr)):
-        raise ParameterError(f"{name} contains NaN or inf")
-    return arr
+def check_heights(h: ArrayLike, name: str = "h", n: int | None = None) -> NDArray[np.float64]:
+    """Validate an (n, 3) array of floor heights (or rates) under the wheels."""
+    return signal(h, name=name, n=n, columns=3)

@@ -1,4 +1,4 @@
-"""Numba kernels of the surface package (plain arrays in, plain arrays out).
+"""Numba kernels of the depth gauge (``_depth_gauge.py``): plain arrays in, plain arrays out.
 
 Window w of a depth-gauge scan covers the samples ``z[i], ..., z[i + m]`` with ``i = w * step``.
 A window holding a non-finite sample gives NaN.

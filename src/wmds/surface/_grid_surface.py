@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import RectBivariateSpline
 
 from wmds._errors import ParameterError
+from wmds.surface._surface_io import load_surface_npz
 
 
 class GridSurface:
@@ -43,8 +44,6 @@ class GridSurface:
     @classmethod
     def from_npz(cls, path: str | os.PathLike) -> GridSurface:
         """Read a window written by :func:`save_surface_npz` (keys x_m, y_m, z_m)."""
-        from wmds.surface._field import load_surface_npz
-
         return cls(*load_surface_npz(path))
 
     def sample(self, x_m: ArrayLike, y_m: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

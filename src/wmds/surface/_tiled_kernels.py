@@ -1,4 +1,4 @@
-"""Numba kernels of the lazy 2-D surface field (see ``_field.py`` for the method).
+"""Numba kernels of the tiled 2-D surface field (see ``_tiled.py`` for the method).
 
 Each kernel works on plain arrays. ``accumulate_layer`` adds one layer's contribution (heights
 and, optionally, slopes) at arbitrary points: four overlapping periodic tiles per point,

@@ -1,0 +1,29 @@
+"""What every module of the ``wmds`` command shares: the consoles, the ``--json`` option and the
+JSON printer. Imported by ``cli.py`` and the ``_cli_*`` command groups, never the other way round,
+so the groups register on the app without an import cycle."""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+
+from wmds._io import json_default
+
+out = Console(soft_wrap=True)
+"""Standard output (human-readable text)."""
+err = Console(stderr=True)
+"""Standard error (progress, errors)."""
+
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of text.")]
+"""The ``--json`` option of every command."""
+
+
+def print_json(data: Any) -> None:
+    """Print one JSON object (a typed result's ``to_dict()``, or plain data) on standard output."""
+    if hasattr(data, "to_dict"):
+        data = data.to_dict()
+    sys.stdout.write(json.dumps(data, indent=2, allow_nan=False, default=json_default) + "\n")

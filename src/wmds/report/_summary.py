@@ -1,0 +1,288 @@
+"""The typed summary of the main job (``summary.json`` of ``wmds run``, docs/report.md)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from wmds._results import Result, json_field
+from wmds.design import PerceptionThresholds
+from wmds.latency import LatencyVerdict
+from wmds.studies import AsphaltComparison, ExceedanceSummary
+
+
+@dataclass(frozen=True)
+class MainJobFloor(Result):
+    """The default floor and what its generated realisation shows.
+
+    Attributes
+    ----------
+    roughness_coefficient_m3 : float, m^3
+        Specified Phi_h(1 rad/m).
+    waviness : float
+        Specified waviness w.
+    iso8608_class : str
+        Class of the specified spectrum.
+    seed : int
+        Seed of the generated floor.
+    estimated_roughness_coefficient_m3 : float, m^3
+        Median over the straight cuts of the estimated roughness.
+    estimated_waviness : float
+        Estimated waviness.
+    estimated_iso8608_class : str
+        Class of the estimate (w = 2).
+    cut_roughness_coefficients_m3 : tuple of float, m^3
+        Estimate of each cut.
+    cut_directions_deg : tuple of float, deg
+        Direction of each cut.
+    depth_gauge_4m_mean_m, depth_gauge_4m_p95_m, depth_gauge_4m_max_m : float, m
+        Chord depth gauge over 4 m of the windows along the cuts: mean, 95 % quantile, maximum.
+    depth_gauge_4m_predicted_mean_m : float, m
+        The depth-gauge relation's mean for the specified floor.
+    """
+
+    roughness_coefficient_m3: float
+    waviness: float
+    iso8608_class: str
+    seed: int
+    estimated_roughness_coefficient_m3: float
+    estimated_waviness: float
+    estimated_iso8608_class: str
+    cut_roughness_coefficients_m3: tuple[float, ...]
+    cut_directions_deg: tuple[float, ...]
+    depth_gauge_4m_mean_m: float
+    depth_gauge_4m_p95_m: float
+    depth_gauge_4m_max_m: float
+    depth_gauge_4m_predicted_mean_m: float
+
+
+@dataclass(frozen=True)
+class MainJobDepthGauge(Result):
+    """The Monte-Carlo depth-gauge relation and what asphalt means by it.
+
+    Attributes
+    ----------
+    relation : wmds.surface.DepthGaugeRelation
+        The relation; its ``to_dict()`` keys (``coefficient``, ``exponent``, their confidence
+        bounds, ...) come first in the JSON, at top level.
+    asphalt_depth_gauge_m : float, m
+        Depth gauge over 4 m of good asphalt.
+    asphalt_roughness_coefficient_m3 : float, m^3
+        The roughness whose mean depth gauge that is.
+    """
+
+    relation: Any = json_field(flatten=True)
+    asphalt_depth_gauge_m: float
+    asphalt_roughness_coefficient_m3: float
+
+
+@dataclass(frozen=True)
+class MainJobHorizontal(Result):
+    """The urban drive of the report: :class:`wmds.studies.HorizontalSummary` without
+    ``design`` (same names and units), and the drive.
+
+    Attributes
+    ----------
+    scale ... threshold_violations
+        The fields of :class:`wmds.studies.HorizontalSummary` but ``design`` (same names and
+        units).
+    minutes : float, min
+        Length of the urban parcours.
+    seed : int
+        Its seed.
+    """
+
+    scale: float
+    duration_s: float
+    dt_s: float
+    wall_time_s: float
+    realtime_factor: float
+    tracking_rms_mps2: float
+    mca_tracking_rms_mps2: float
+    max_speed_mps: float
+    max_distance_from_origin_m: float
+    max_friction_utilisation: float
+    left_driving_area: bool
+    beyond_friction_s: float
+    lift_off_s: float
+    max_position_error_m: float
+    max_tilt_rad: float
+    threshold_violations: Mapping[str, Any]
+    minutes: float
+    seed: int
+
+
+@dataclass(frozen=True)
+class MainJobAcceptable(Result):
+    """The report's quick acceptable-floor estimate (fields of :class:`wmds.studies.AcceptableSurface`).
+
+    Attributes
+    ----------
+    roughness_coefficient_m3 : float, m^3
+        Acceptable roughness, median over the seeds, for no time above the threshold.
+    roughness_coefficient_m3_range : tuple of 2 float, m^3
+        Its range over the seeds.
+    depth_gauge_4m_m : float, m
+        Mean depth gauge over 4 m of that floor.
+    iso8608_class : str
+        Its ISO 8608 class.
+    exceedance_share : float
+        Median share of time above the threshold on it.
+    weber_ratio_max : float or None
+        Largest Weber ratio of the indirect disturbances on it.
+    tilt_deg_max, direction_deviation_deg_max : float or None, deg
+        Largest static tilt and direction error.
+    by_exceedance : tuple of wmds.studies.ExceedanceSummary
+        Exceedances 0, 10 and 50 %.
+    asphalt : wmds.studies.AsphaltComparison
+    scale : float
+        Motion scaling factor.
+    minutes : float, min
+        Length of the drive.
+    """
+
+    roughness_coefficient_m3: float
+    roughness_coefficient_m3_range: tuple[float, float]
+    depth_gauge_4m_m: float
+    iso8608_class: str
+    exceedance_share: float
+    weber_ratio_max: float | None
+    tilt_deg_max: float | None
+    direction_deviation_deg_max: float | None
+    by_exceedance: tuple[ExceedanceSummary, ...]
+    asphalt: AsphaltComparison
+    scale: float
+    minutes: float
+
+
+@dataclass(frozen=True)
+class MainJobVertical(Result):
+    """Vertical dynamics on the default floor and the acceptable floor.
+
+    Attributes
+    ----------
+    default_floor_roughness_coefficient_m3 : float, m^3
+        The default floor.
+    a_v_max_mps2 : float, m/s^2
+        Largest running total vibration value at the head on it.
+    share_above_threshold : float
+        Share of time with a_v above the threshold.
+    threshold_mps2 : float, m/s^2
+        The perception threshold.
+    acceptable : MainJobAcceptable
+    """
+
+    default_floor_roughness_coefficient_m3: float
+    a_v_max_mps2: float
+    share_above_threshold: float
+    threshold_mps2: float
+    acceptable: MainJobAcceptable
+
+
+@dataclass(frozen=True)
+class MainJobEnergy(Result):
+    """Energy of the urban drive (values of the powertrain's energy summary).
+
+    Attributes
+    ----------
+    energy_kwh : float, kWh
+        Net energy from the accumulator.
+    energy_per_hour_kwh : float, kWh/h
+    mean_power_w, peak_power_w : float, W
+    min_soc : float
+        Lowest state of charge.
+    run_time_h : float or None, h
+        Run time full to empty at this consumption.
+    energy_by_consumer_kwh : mapping of str to float, kWh
+    recuperated_kwh, losses_kwh : float, kWh
+    session_h : float, h
+        Session length of the energy criterion.
+    scale : float
+        Motion scaling factor of the drive.
+    minutes : float, min
+        Length of the drive.
+    """
+
+    energy_kwh: float
+    energy_per_hour_kwh: float
+    mean_power_w: float
+    peak_power_w: float
+    min_soc: float
+    run_time_h: float | None
+    energy_by_consumer_kwh: Mapping[str, float]
+    recuperated_kwh: float
+    losses_kwh: float
+    session_h: float
+    scale: float
+    minutes: float
+
+
+@dataclass(frozen=True)
+class MainJobLatency(Result):
+    """Headline of the quick latency campaign (fields of :class:`wmds.latency.LatencyStudy`).
+
+    Attributes
+    ----------
+    worst_case : str
+        Case of the worst IACL_50%.
+    worst_iacl50_s, worst_iaclgain_s : float or None, s
+        Worst IACL_50% and IACL_gain, simulator's part (None: not reached).
+    steer_90deg_step_s : float, s
+        Time-optimal 90 deg steering step.
+    verdict : wmds.latency.LatencyVerdict
+    """
+
+    worst_case: str
+    worst_iacl50_s: float | None
+    worst_iaclgain_s: float | None
+    steer_90deg_step_s: float
+    verdict: LatencyVerdict
+
+
+@dataclass(frozen=True)
+class MainJobPerception(Result):
+    """The design's perception thresholds and the weightings shown.
+
+    Attributes
+    ----------
+    thresholds : wmds.design.PerceptionThresholds
+        Its fields (SI units) come first in the JSON, at top level.
+    weightings : tuple of str
+        Names of the ISO 2631-1 weightings.
+    """
+
+    thresholds: PerceptionThresholds = json_field(flatten=True)
+    weightings: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class MainJobSummary(Result):
+    """Result of :func:`wmds.report.run_main_job`; ``to_dict()`` is ``summary.json``.
+
+    Attributes
+    ----------
+    wmds_version : str
+    design : str
+        Design name.
+    floor : MainJobFloor
+    depth_gauge_relation : MainJobDepthGauge
+    horizontal : MainJobHorizontal
+    vertical : MainJobVertical
+    energy : MainJobEnergy
+    latency : MainJobLatency
+    perception : MainJobPerception
+    elapsed_s : float, s
+        Wall time of the job.
+    """
+
+    wmds_version: str
+    design: str
+    floor: MainJobFloor
+    depth_gauge_relation: MainJobDepthGauge
+    horizontal: MainJobHorizontal
+    vertical: MainJobVertical
+    energy: MainJobEnergy
+    latency: MainJobLatency
+    perception: MainJobPerception
+    elapsed_s: float
