@@ -25,7 +25,7 @@ from scipy import integrate, signal
 
 from wmds.design import load_design
 from wmds.vertical import VerticalParams
-from wmds.vertical._kernels import tyre_force, vertical_run
+from wmds.vertical._kernels import OUT, STATE, tyre_force, vertical_run
 
 DT = 1e-3
 
@@ -44,10 +44,10 @@ def main() -> None:
     h = signal.lfilter(b, a, rng.normal(size=(n, 3)), axis=0)
     h *= 1e-3 / h.std()
     hd = np.gradient(h, DT, axis=0)
-    out = np.empty((n, 12))
-    vertical_run(arr, h[:10], hd[:10], DT, np.zeros(6), out[:10])  # compile
+    out = np.empty((n, OUT.size))
+    vertical_run(arr, h[:10], hd[:10], False, DT, STATE.empty(), out[:10])  # compile
     t0 = time.perf_counter()
-    vertical_run(arr, h, hd, DT, np.zeros(6), out)
+    vertical_run(arr, h, hd, False, DT, STATE.empty(), out)
     kernel_s = time.perf_counter() - t0
     steps_per_s = n / kernel_s
 

@@ -2,7 +2,8 @@
 
 One fixed step of the closed loop (controller + wheel units + tyres + planar body) is
 :func:`platform_step`, built from small compiled stages (demand, kinematic steering, slip
-feed-forward, drive command, tyre, resistance and bore torques, steering drive, wheel spin, body);
+feed-forward, drive command, resistance and bore torques, steering drive, wheel spin; the tyre's
+relaxed slips and Magic Formula inline; then the body), inlined by numba (``inline="always"``);
 :func:`platform_run` loops it over a whole reference record. Everything is scalar arithmetic on
 flat float64 arrays, allocation-free, addressed only through the layouts below (the packer
 ``PlatformModel.parameter_array``, the state class ``PlatformState`` and the plain-Python
@@ -196,7 +197,7 @@ def steering_direction(kx, ky, cv, wv, fx, fy, fmag, f_blend, f_full):  # pragma
     return dx2 + dm, dy2, cert  # along half the doubled angle
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def demand(par, st, ref, c, s):  # pragma: no cover - jitted
     """Controller: demanded acceleration in P and yaw acceleration (feed-forward plus velocity,
     position, yaw-rate and yaw feedback on the reference, E). Returns ``(apx, apy, rdd)``."""
@@ -209,7 +210,7 @@ def demand(par, st, ref, c, s):  # pragma: no cover - jitted
     return c * adx + s * ady, -s * adx + c * ady, rdd
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kinematic_target(par, st, w, kx, ky, cv, wv, sfx, sfy, dt):  # pragma: no cover - jitted
     """Kinematic steering target of the wheel record at ``w``: the blended line
     (:func:`steering_direction`), its nearer heading seen from the last target, which moves at
@@ -230,7 +231,7 @@ def kinematic_target(par, st, w, kx, ky, cv, wv, sfx, sfy, dt):  # pragma: no co
     return dref, dsign
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def slip_feed_forward(par, st, w, dref, kx, ky, wv, fdx, fdy):  # pragma: no cover - jitted
     """Enhanced controller: the steering target turned by the slip angle the linearised tyre needs
     for the wheel's lateral demand (iterated; capped). Returns the new target."""
@@ -253,7 +254,7 @@ def slip_feed_forward(par, st, w, dref, kx, ky, wv, fdx, fdy):  # pragma: no cov
     return dref
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def drive_torque_limit(par, o, omega):  # pragma: no cover - jitted
     """Largest drive torque at the wheel speed ``omega`` (drive block at offset ``o``): the torque
     limit, and the power limit above the corner speed, N m."""
@@ -263,7 +264,7 @@ def drive_torque_limit(par, o, omega):  # pragma: no cover - jitted
     return tlim
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def drive_command(par, st, w, cd, sd, fdx, fdy, along):  # pragma: no cover - jitted
     """Drive torque command of the wheel record at ``w``: its share of the demand along its actual
     heading (cd, sd) times R_e, plus the wheel inertia times the demanded contact acceleration
@@ -280,45 +281,7 @@ def drive_command(par, st, w, cd, sd, fdx, fdy, along):  # pragma: no cover - ji
     return tcmd
 
 
-@njit(cache=True)
-def tyre_forces(par, tp, st, w, fz, vxw, vyw, dt):  # pragma: no cover - jitted
-    """Tyre of the wheel record at ``w`` under load ``fz`` with contact-point velocity (vxw, vyw)
-    in W_i: relaxed slips with Kelvin-Voigt carcass damping, then the Magic Formula (twin wheels
-    each at fz / n). Advances the deflections and stores the tyre's relaxation lengths, R_e, K_ya
-    and mu_x. Returns ``(fx, fy, mz, kappa, alpha)`` in W_i."""
-    omega = st[w + WHEEL.omega_radps]
-    re = st[w + WHEEL.re_m]
-    smin = par[PAR.sigma_min_m]
-    kmax = par[PAR.kappa_max]
-    tmax = par[PAR.tan_alpha_max]
-    tau = par[PAR.carcass_damping_time_s]
-    u0 = st[w + WHEEL.u_m]
-    v0 = st[w + WHEEL.v_m]
-    sx = max(st[w + WHEEL.sigma_x_m], smin)
-    sy = max(st[w + WHEEL.sigma_y_m], smin)
-    u1, v1, kap, tal = relaxed_slip_step(u0, v0, vxw - omega * re, vyw, vxw, sx, sy, dt, kmax, tmax, smin)
-    kap += tau * (u1 - u0) / dt / sx  # Kelvin-Voigt carcass damping
-    tal -= tau * (v1 - v0) / dt / sy
-    kap = min(max(kap, -kmax), kmax)
-    tal = min(max(tal, -tmax), tmax)
-    alp = math.atan(tal)
-    sv = 1.0
-    if vxw < 0.0:
-        sv = -1.0
-    nw = par[PAR.wheels_per_unit]
-    res = mf52_all(tp, fz / nw, kap, alp, 0.0, abs(vxw))
-    st[w + WHEEL.u_m] = u1
-    st[w + WHEEL.v_m] = v1
-    if fz > 0.0:
-        st[w + WHEEL.sigma_x_m] = res[7]
-        st[w + WHEEL.sigma_y_m] = res[8]
-        st[w + WHEEL.re_m] = res[9]
-        st[w + WHEEL.kya_npr] = nw * res[6]
-        st[w + WHEEL.mux] = res[10]
-    return nw * res[0], nw * res[1], nw * sv * res[2] * par[PAR.aligning_on], kap, alp
-
-
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def resistance_torque(par, fz, vwh, re):  # pragma: no cover - jitted
     """Driving-resistance torque on a wheel (powertrain model): its load share of m (k0 + k1 |v|)
     at its rolling speed ``vwh`` = omega R_e, against the wheel speed with a linearly smoothed
@@ -327,7 +290,7 @@ def resistance_torque(par, fz, vwh, re):  # pragma: no cover - jitted
     return -sgn * max(fz, 0.0) / par[PAR.g_mps2] * (par[PAR.resist_k0_mps2] + par[PAR.resist_k1_per_s] * abs(vwh)) * re
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def bore_torque(par, fz, mux, vxw, wsr):  # pragma: no cover - jitted
     """Bore torque of the contact patch turning at ``wsr`` relative to the ground, fading with the
     rolling speed |vxw| (regularised Coulomb friction, (2/3) mu F_z r_b at most). N m."""
@@ -338,7 +301,7 @@ def bore_torque(par, fz, mux, vxw, wsr):  # pragma: no cover - jitted
     return -(2.0 / 3.0) * mux * fz * par[PAR.bore_radius_m] * fade * q / math.sqrt(1.0 + q * q)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wheel_spin_step(par, st, w, ftx, re, my, tcmd, dt):  # pragma: no cover - jitted
     """Wheel spin (semi-implicit Euler; tyre force ``ftx`` at the effective radius ``re`` it acted
     at, resistance torque ``my``) and the drive's first-order torque lag (exact) of the wheel record
@@ -469,7 +432,37 @@ def platform_step(par, tp, st, ref, dt, out, work):  # pragma: no cover - jitted
         vyw = -sd * cvx + cd * cvy
         re = st[w + WHEEL.re_m]  # the effective radius of the last step (the tyre updates it)
         omega = st[w + WHEEL.omega_radps]
-        ftx, fty, mz, kap, alp = tyre_forces(par, tp, st, w, fz, vxw, vyw, dt)
+        # (inline rather than a stage function: measured 1-2 % faster in the hour-long loop)
+        smin = par[PAR.sigma_min_m]
+        kmax = par[PAR.kappa_max]
+        tmax = par[PAR.tan_alpha_max]
+        tau = par[PAR.carcass_damping_time_s]
+        u0 = st[w + WHEEL.u_m]
+        v0 = st[w + WHEEL.v_m]
+        sx = max(st[w + WHEEL.sigma_x_m], smin)
+        sy = max(st[w + WHEEL.sigma_y_m], smin)
+        u1, v1, kap, tal = relaxed_slip_step(u0, v0, vxw - omega * re, vyw, vxw, sx, sy, dt, kmax, tmax, smin)
+        kap += tau * (u1 - u0) / dt / sx  # Kelvin-Voigt carcass damping
+        tal -= tau * (v1 - v0) / dt / sy
+        kap = min(max(kap, -kmax), kmax)
+        tal = min(max(tal, -tmax), tmax)
+        alp = math.atan(tal)
+        sv = 1.0
+        if vxw < 0.0:
+            sv = -1.0
+        nw = par[PAR.wheels_per_unit]  # twin wheels: each carries fz / n at the unit's slips
+        res = mf52_all(tp, fz / nw, kap, alp, 0.0, abs(vxw))
+        st[w + WHEEL.u_m] = u1
+        st[w + WHEEL.v_m] = v1
+        if fz > 0.0:
+            st[w + WHEEL.sigma_x_m] = res[7]
+            st[w + WHEEL.sigma_y_m] = res[8]
+            st[w + WHEEL.re_m] = res[9]
+            st[w + WHEEL.kya_npr] = nw * res[6]
+            st[w + WHEEL.mux] = res[10]
+        ftx = nw * res[0]
+        fty = nw * res[1]
+        mz = nw * sv * res[2] * par[PAR.aligning_on]
         my = resistance_torque(par, fz, omega * re, re)
         st[w + WHEEL.resist_nm] = my
         mux = st[w + WHEEL.mux]

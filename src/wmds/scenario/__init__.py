@@ -1,12 +1,14 @@
 """Driving scenarios: the virtual vehicle's motion (03-scenario-cueing.md).
 
-- :class:`VehicleMotion`: time, speed, body-frame accelerations and rates, optional earth-frame
-  path and manoeuvre log (:class:`Event`); CSV/Parquet I/O, resampling, FIR low-pass;
+- :class:`VehicleMotion` (a named-signal container like every model result): time, speed,
+  body-frame accelerations and rates, optional earth-frame path and manoeuvre log
+  (:class:`Event`); CSV/Parquet I/O, resampling, FIR low-pass;
   :func:`read_mdf` for ASAM MDF4 (optional extra ``wmds[mdf]``).
 - :func:`urban_parcours` with :class:`UrbanParams`: synthetic representative urban parcours;
   :func:`scenario_stats`: its statistics summary.
 - Synthetic manoeuvres (:data:`MANOEUVRES`): :func:`straight_acceleration` (:data:`TABLE_6_1`),
-  :func:`steering_step` (:class:`SingleTrackParams`), :func:`lateral_step`, :func:`turn_90`,
+  :func:`steering_step` (:class:`SingleTrackParams`: the linear single-track car, with or
+  without tyre relaxation, exactly discretised), :func:`lateral_step`, :func:`turn_90`,
   :func:`figure_eight`, :func:`coasting`.
 
 See ``docs/scenario.md``.

@@ -40,6 +40,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from wmds._errors import InputFileError, ParameterError
+from wmds._geometry import plane_through
 from wmds._io import atomic_write_text, json_default
 from wmds._results import Result, json_field
 from wmds.design import G, Design
@@ -471,28 +472,19 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
     """
     vp = vertical_params(design, tyre)
     w = np.asarray(vp.wheel_positions_m, float)
-    t_map = np.column_stack([np.ones(3), -w[:, 0], w[:, 1]])
     beta = np.arange(directions) * 2.0 * math.pi / directions
     th = design.perception
-    ds, fs = vp.static_deflection_m, vp.static_load_n
-    f_static = vp.c1_npm2 * ds * ds + vp.c2_npm * ds
     rows = []
     lift = []
     for a in accelerations_mps2:
         ax, ay = a * np.cos(beta), a * np.sin(beta)
         loads = quasi_static_wheel_loads(w, vp.mass_kg, design.platform.cog_height_m, ax, ay, g=vp.g)
-        target = f_static + (loads - fs) / vp.rolling_factor  # F(delta_s + Delta) in the static law
-        # invert F(x) = c1 x^2 + c2 x (x >= 0), continued as c2 x below zero (as the vertical kernel)
-        if vp.c1_npm2 > 0.0:
-            root = (-vp.c2_npm + np.sqrt(np.maximum(vp.c2_npm ** 2 + 4.0 * vp.c1_npm2 * target, 0.0))) / (2.0 * vp.c1_npm2)
-            d_tot = np.where(target >= 0.0, root, target / vp.c2_npm)
-        else:
-            d_tot = target / vp.c2_npm
+        # the additional deflection at which the rolling law carries each load (the tyre's inverse)
+        delta = vp.characteristic.rolling_deflection_m(loads, vp.static_load_n)
         ok = (loads > 0.0).all(axis=1)  # a wheel lifts off where its quasi-static load vanishes
         if not ok.all():
             lift.append(float(a))
-        delta = d_tot - ds
-        z_th_ph = np.linalg.solve(t_map, -delta.T).T  # (z, theta, phi) per direction
+        z_th_ph = plane_through(w, -delta)  # (z, theta, phi) per direction
         theta, phi = z_th_ph[:, 1], z_th_ph[:, 2]
         felt = np.column_stack([ax - vp.g * theta, ay + vp.g * phi])
         demand = np.column_stack([ax, ay])
