@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from wmds._errors import ParameterError
 from wmds._geometry import load_balance_matrix
-from wmds._model import ModelState, run_times, step_time
+from wmds._model import ModelState, one_sample, run_times, step_time
 from wmds._signals import Signals
 from wmds._validate import signal
 from wmds.design import G, Design
@@ -363,8 +363,7 @@ class PlatformModel:
 
     def step(self, state: PlatformState, inputs: Mapping[str, ArrayLike], dt_s: float) -> PlatformResult:
         """One step of ``dt_s`` after ``state`` with one reference sample (``inputs``: scalars)."""
-        one = {k: np.asarray(inputs[k], float).reshape(1) for k in REFERENCE_INPUTS if k in inputs}
-        return self.simulate(step_time(state, dt_s), one, state, dt_s=dt_s)
+        return self.simulate(step_time(state, dt_s), one_sample(inputs, REFERENCE_INPUTS), state, dt_s=dt_s)
 
     def simulate(self, t_s: ArrayLike, inputs: Mapping[str, ArrayLike], state: PlatformState | None = None, *,
                  record_every: int = 1, dt_s: float | None = None) -> PlatformResult:

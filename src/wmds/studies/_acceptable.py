@@ -512,7 +512,7 @@ def static_disturbances(design: Design, accelerations_mps2: Sequence[float], *, 
 
 def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, accelerations_mps2: Sequence[float],
                           *, speed_mps: float = 1.0, directions_rad: Sequence[float] = (0.0, math.pi),
-                          tyre: MagicFormula | None = None,
+                          magic_formula: MagicFormula | None = None,
                           wheel_inertia_kgm2: float | None = None) -> IndirectDisturbances:
     """Weber ratios of the drive acceleration when the floor makes the tyre loads vary.
 
@@ -529,8 +529,10 @@ def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, acc
     50 % / 95 % quantiles and maximum (:class:`IndirectDisturbances`). Accelerations with a / g >=
     95 % of the tyres' friction (the wheels would spin up on the first load dip; the margin is
     [chosen]) or at which a wheel lifts off are skipped and listed under ``skipped_mps2``.
+    ``magic_formula`` is the wheels' tyre model (default ``MagicFormula.for_tyre`` of the design's
+    tyre); ``wheel_inertia_kgm2`` the wheel drive's (default :class:`wmds.platform.WheelDrive`'s).
     """
-    tyre = tyre or MagicFormula.for_tyre(design.wheel_unit.tyre)
+    tyre = magic_formula or MagicFormula.for_tyre(design.wheel_unit.tyre)
     pl, wu = design.platform, design.wheel_unit
     nw = wu.tyre.wheels_per_unit
     jw = WheelDrive.from_design(design).inertia_kgm2 if wheel_inertia_kgm2 is None else wheel_inertia_kgm2
