@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Protocol
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -123,16 +123,6 @@ def run_times(t_s: ArrayLike, state: ModelState | None, dt_s: float | None = Non
             raise ParameterError(f"the state is at t = {state.t_s:.9g} s: the next samples must start one step "
                                  f"later, at {expected:.9g} s, not at {t[0]:.9g} s")
     return t, dt
-
-
-class SteppedModel(Protocol):
-    """What every stepped model offers (see the module docstring)."""
-
-    def initial_state(self, **kwargs: Any) -> ModelState: ...
-
-    def step(self, state: ModelState, inputs: Any, dt_s: float) -> Any: ...
-
-    def simulate(self, t_s: ArrayLike, inputs: Any, state: ModelState | None = None) -> Any: ...
 
 
 def one_sample(inputs: Any, names: tuple[str, ...]) -> dict[str, NDArray[np.float64]]:

@@ -21,8 +21,6 @@ wmds._errors.ParameterError: t_s: sampling is not uniform (steps from 0.1 to 0.2
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -108,21 +106,3 @@ def signal(x: ArrayLike, *, name: str, n: int | None = None, columns: int | None
     if not np.all(np.isfinite(arr)):
         raise error(f"{name} contains NaN or inf")
     return arr
-
-
-def finite(value: float, *, name: str, low: float = -math.inf, high: float = math.inf,
-           low_open: bool = False, error: type[WmdsError] = ParameterError) -> float:
-    """Check a finite number within ``[low, high]`` (``(low, high]`` with ``low_open``); return it.
-
-    >>> finite(2.0, name="dt_s", low=0.0, low_open=True)
-    2.0
-    """
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise error(f"{name} must be a number, got {value!r}") from None
-    below = v <= low if low_open else v < low
-    if not math.isfinite(v) or below or v > high:
-        lo = "(" if low_open else "["
-        raise error(f"{name} = {value!r}: must be finite and in {lo}{low:g}, {high:g}]")
-    return v
