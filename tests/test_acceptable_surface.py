@@ -306,10 +306,10 @@ def test_params_validation():
 
 SURFACE_KEYS = {"exceedance", "roughness_coefficient_m3", "roughness_coefficient_m3_range",
                 "roughness_coefficient_m3_per_seed", "depth_gauge_4m_m", "iso8608_class", "exceedance_share",
-                "design", "tire", "scale", "minutes", "seeds", "threshold_mps2", "by_exceedance", "asphalt",
+                "design", "tire", "control", "scale", "minutes", "seeds", "threshold_mps2", "by_exceedance", "asphalt",
                 "horizontal", "weber_ratio_max", "tilt_deg_max", "direction_deviation_deg_max", "disturbances",
                 "elapsed_s"}
-GRID_KEYS = {"design", "tire", "waviness", "minutes", "seeds", "scales", "exceedances", "rows", "points_reused",
+GRID_KEYS = {"design", "tire", "control", "waviness", "minutes", "seeds", "scales", "exceedances", "rows", "points_reused",
              "asphalt_roughness_coefficient_m3"}
 
 

@@ -49,8 +49,8 @@ SHARED = ("_errors", "_io", "_signals", "_results", "_validate", "_model", "_geo
 # The signal chain, most upstream layer first. A package may import any package of an earlier
 # layer; within a layer only the edges in ALLOWED_SAME_LAYER. Layer 0 is the foundation: the root
 # package ``wmds`` (version, error re-exports) and the SHARED modules, which may import each other
-# (only acyclically: test_no_import_cycle_between_packages). ``hexapod`` and ``safety`` do not exist
-# yet; they have their intended places.
+# (only acyclically: test_no_import_cycle_between_packages). ``safety`` does not exist yet; it has
+# its intended place.
 FOUNDATION = ("wmds", *SHARED)
 LAYERS: tuple[tuple[str, ...], ...] = (
     FOUNDATION,  # errors, atomic I/O, named signals, results, validation, layouts
@@ -60,7 +60,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("platform",),  # motion control and platform dynamics (uses tyre)
     ("powertrain",),  # drive power and energy of the platform's motion
     ("vertical",),  # road-induced vibration of the platform (uses surface, perception, tyre)
-    ("hexapod",),  # Stewart platform on top of the vertical model (future)
+    ("hexapod",),  # Stewart platform, actuators and vertical-dynamics control on the vertical model
     ("latency",),  # acceleration-cue latency of the whole horizontal chain
     ("safety",),  # hazards, risk, braking (future)
     ("studies",),  # analyses combining the models

@@ -210,7 +210,7 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
     assert lat["verdict"]["pass"] == (lat["worst_iacl50_s"] <= lat["verdict"]["iacl50_limit_s"]
                                       and lat["worst_iaclgain_s"] <= lat["verdict"]["iaclgain_limit_s"])
     # the typed summary's to_dict() (what --json prints) keeps the keys of summary.json before it
-    assert set(summary) == {"wmds_version", "design", "floor", "depth_gauge_relation", "horizontal", "vertical",
+    assert set(summary) == {"wmds_version", "design", "floor", "depth_gauge_relation", "horizontal", "vertical", "hexapod",
                             "energy", "latency", "perception", "elapsed_s"}
     assert set(hor) == {"scale", "duration_s", "dt_s", "wall_time_s", "realtime_factor", "tracking_rms_mps2",
                         "mca_tracking_rms_mps2", "max_speed_mps", "max_distance_from_origin_m",

@@ -23,6 +23,7 @@ from wmds import ParameterError
 from wmds._model import ModelState
 from wmds.cueing import IdealMca
 from wmds.design import load_design
+from wmds.hexapod import HexapodVerticalModel
 from wmds.platform import PlatformModel, SteeringDrive
 from wmds.vertical import VerticalModel
 
@@ -72,7 +73,15 @@ def _steering_case():
     return model, u, model.initial_state(delta_rad=0.1)
 
 
+def _hexapod_case():
+    # CLC with sample and hold (500 Hz) and the dead time, nonlinear tyres, limits on
+    model = HexapodVerticalModel.from_design(load_design("morpheus-vd2019"), control="clc-ideal")
+    h = {f"h{i}_m": _smooth(N, 3e-3, 20 + i) for i in (1, 2, 3)}
+    return model, h, model.floor_state([h["h1_m"][0], h["h2_m"][0], h["h3_m"][0]])
+
+
 CASES = {
+    "HexapodVerticalModel": _hexapod_case,
     "IdealMca": _mca_case,
     "PlatformModel": _platform_case,
     "VerticalModel": _vertical_case,

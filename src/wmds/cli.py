@@ -16,7 +16,7 @@ from typing import Annotated, Any, Optional
 import typer
 from rich.text import Text
 
-from wmds import _cli_latency, _cli_power, _cli_scaling, _cli_vertical_tools
+from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_vertical_tools
 from wmds._cli_common import JsonOpt, err, out, print_json
 from wmds._errors import ParameterError, WmdsError
 from wmds._io import json_default
@@ -561,6 +561,8 @@ def acceptable_surface_cmd(
     tyre: Annotated[str, typer.Option("--tyre", "--tire", help="'solid' (nonlinear solid tyre) or 'linear' (exact in "
                                                               "one run); --tire is the same.")] = "solid",
     scale: Annotated[float, typer.Option(help="Motion scaling factor s (--grid: use --scales).")] = 0.7,
+    control: Annotated[str, typer.Option(help="Vertical-dynamics control by the hexapod: none | clc-ideal | "
+                                              "clc-robust | olc (docs/hexapod.md).")] = "none",
     exceed: Annotated[str, typer.Option(help="Allowed share(s) of time with a_v above 0.015 m/s^2, e.g. 0 or 0,0.1,0.5 "
                                              "(--grid: always 0, 0.1, 0.5).")] = "0",
     minutes: Annotated[float, typer.Option(help="Length of the urban parcours, min.")] = 60.0,
@@ -580,7 +582,7 @@ def acceptable_surface_cmd(
     from wmds.studies import AcceptableSurfaceParams, acceptable_surface, acceptable_surface_grid
 
     d = load_design(design)
-    params = AcceptableSurfaceParams(tyre=tyre)
+    params = AcceptableSurfaceParams(tyre=tyre, control=control)
     exceedances = _parse_floats(exceed, "--exceed") if not grid else [0.0, 0.1, 0.5]
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
                   disable=as_json, transient=True) as bar:
@@ -622,7 +624,8 @@ def acceptable_surface_cmd(
     if grid:
         from rich.table import Table
 
-        tab = Table(title=f"acceptable floor of {d.name} ({tyre} tyre, {minutes:g} min, {seeds} seeds)")
+        tab = Table(title=f"acceptable floor of {d.name} ({tyre} tyre, control {control}, {minutes:g} min, "
+                          f"{seeds} seeds)")
         for col in ("scale", "exceedance", "roughness cm^3 (median)", "range cm^3", "depth gauge 4 m mm", "class"):
             tab.add_column(col)
         for r in result.rows:
@@ -641,6 +644,12 @@ def acceptable_surface_cmd(
     a = result.asphalt
     out.print(f"asphalt (2 mm, {a.roughness_coefficient_m3 * 1e6:.3g} cm^3) is "
               + ("acceptable" if a.acceptable else "too rough"))
+    if result.hexapod is not None:
+        u = result.hexapod
+        out.print(f"hexapod ({control}) on that floor: stroke {u.stroke_m * 1e3:.3g} of {u.stroke_limit_m * 1e3:.0f} mm, "
+                  f"velocity {u.velocity_mps:.3g} of {u.velocity_limit_mps:g} m/s, acceleration "
+                  f"{u.acceleration_mps2:.3g} of {u.acceleration_limit_mps2:g} m/s^2: "
+                  + ("[green]within its limits[/]" if u.within_limits else "[bold red]beyond its limits[/]"))
     out.print(f"on that floor: Weber ratio max {result.weber_ratio_max:.3g}, tilt max {result.tilt_deg_max:.3g} deg, "
               f"direction deviation max {result.direction_deviation_deg_max:.3g} deg ({result.elapsed_s:.0f} s)")
 
@@ -652,6 +661,7 @@ _cli_scaling.register(app)
 _cli_power.register(app)
 _cli_vertical_tools.register(vertical_app)
 _cli_latency.register(app)
+_cli_hexapod.register(app)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -304,26 +304,102 @@ class Accumulator(_Frozen):
 
 
 class Hexapod(_Frozen):
-    """Hexapod between platform (bottom plate) and cockpit (top plate).
+    """Hexapod (6-6 Gough-Stewart platform) between platform (bottom plate, HBP) and cockpit
+    (top plate, HTP): masses, joint geometry, actuator limits and the actuator cascade
+    (06-hexapod.md; docs/hexapod.md).
+
+    The joints lie on two circles: base joint pairs centred at 0, 120 and 240 deg from the
+    platform x axis (half-angle ``base_joint_half_angle_rad``), top joint pairs centred at 60,
+    180 and 300 deg (half-angle ``top_joint_half_angle_rad``); each leg joins a base joint to the
+    top joint of the neighbouring pair (the usual zig-zag). ``base_joints_m`` / ``top_joints_m``
+    replace this layout by any six joint points.
 
     Attributes
     ----------
     model : str
     top_plate_mass_kg : float, kg
         Mass moved by the hexapod (top plate and cockpit, HTP).
+    top_plate_inertia_roll_kgm2, top_plate_inertia_pitch_kgm2 : float, kg m^2
+        Inertias of the HTP about its centre of gravity [chosen 40: 155 kg, radius of gyration
+        0.5 m]; the bottom plate (HBP) keeps the rest of the platform's inertia.
     dead_time_s : float, s
         Dead time from set pose to actuator response.
     rise_time_s : float, s
-        Rise time of the actuator position loop (no overshoot).
+        Rise time (10-90 %) of the actuator position loop, without overshoot; the position gain
+        K_x is calibrated to it.
     current_loop_hz : float, Hz
-        Current-controller bandwidth.
+        Current-controller bandwidth; the equivalent time constant of the closed current loop
+        is T = 1 / (2 f) (0.45 ms at 1.1 kHz, the thesis).
+    speed_loop_factor_a : float
+        Time-constant factor a of the symmetric optimum of the speed loop [chosen 2].
+    input_rate_hz : float, Hz
+        Rate at which the hexapod accepts set poses (sample and hold) [chosen 500].
+    base_radius_m, top_radius_m : float, m
+        Radii of the base and top joint circles [chosen 0.80, 0.60: Mevea-1200E-like].
+    base_joint_half_angle_rad, top_joint_half_angle_rad : float, rad
+        Half the angle between the two joints of a pair [chosen 10 deg each].
+    neutral_height_m : float, m
+        Height of the top joint plane above the base joint plane in the neutral pose
+        [chosen 0.65].
+    stroke_m : float, m
+        Usable actuator stroke; the neutral pose is at mid-stroke [chosen 0.25].
+    velocity_max_mps, acceleration_max_mps2, force_max_n : float
+        Limits of each actuator [chosen 0.6 m/s, 10 m/s^2, 5 kN].
+    base_joints_m, top_joints_m : list of six (x, y, z), m, optional
+        Explicit joint points (base frame, top frame) instead of the circle layout; give both.
     """
 
     model: str = ""
     top_plate_mass_kg: float = Field(gt=0.0, le=1.0e4)
+    top_plate_inertia_roll_kgm2: float = Field(40.0, gt=0.0, le=1.0e5)
+    top_plate_inertia_pitch_kgm2: float = Field(40.0, gt=0.0, le=1.0e5)
     dead_time_s: float = Field(0.02, ge=0.0, le=1.0)
     rise_time_s: float = Field(0.018, gt=0.0, le=1.0)
     current_loop_hz: float = Field(1100.0, gt=0.0, le=1.0e5)
+    speed_loop_factor_a: float = Field(2.0, gt=1.0, le=10.0)
+    input_rate_hz: float = Field(500.0, gt=0.0, le=1.0e5)
+    base_radius_m: float = Field(0.80, gt=0.0, le=20.0)
+    top_radius_m: float = Field(0.60, gt=0.0, le=20.0)
+    base_joint_half_angle_rad: float = Field(math.radians(10.0), ge=0.0, lt=math.pi / 3.0)
+    top_joint_half_angle_rad: float = Field(math.radians(10.0), ge=0.0, lt=math.pi / 3.0)
+    neutral_height_m: float = Field(0.65, gt=0.0, le=20.0)
+    stroke_m: float = Field(0.25, gt=0.0, le=10.0)
+    velocity_max_mps: float = Field(0.6, gt=0.0, le=100.0)
+    acceleration_max_mps2: float = Field(10.0, gt=0.0, le=1.0e4)
+    force_max_n: float = Field(5000.0, gt=0.0, le=1.0e7)
+    base_joints_m: list[tuple[float, float, float]] | None = None
+    top_joints_m: list[tuple[float, float, float]] | None = None
+
+    @model_validator(mode="after")
+    def _joints(self) -> Hexapod:
+        given = (self.base_joints_m is not None, self.top_joints_m is not None)
+        if given[0] != given[1]:
+            raise ValueError("give both base_joints_m and top_joints_m (six (x, y, z) points each), or neither")
+        if given[0] and (len(self.base_joints_m) != 6 or len(self.top_joints_m) != 6):
+            raise ValueError("base_joints_m and top_joints_m need exactly six (x, y, z) points each")
+        return self
+
+    @property
+    def current_loop_time_constant_s(self) -> float:
+        """Equivalent time constant T = 1 / (2 f) of the closed current loop, s."""
+        return 1.0 / (2.0 * self.current_loop_hz)
+
+    def joint_points_m(self) -> tuple[np.ndarray, np.ndarray]:
+        """Base joints (base frame) and top joints (top frame), each (6, 3), m.
+
+        Leg i joins ``base[i]`` and ``top[i]``; the frames' origins are the centres of the joint
+        circles, so in the neutral pose the top frame sits at (0, 0, ``neutral_height_m``).
+        """
+        if self.base_joints_m is not None:
+            return np.asarray(self.base_joints_m, float), np.asarray(self.top_joints_m, float)
+        gb, gt = self.base_joint_half_angle_rad, self.top_joint_half_angle_rad
+        k = np.repeat(np.arange(3), 2) * 2.0 * math.pi / 3.0
+        sgn = np.tile([-1.0, 1.0], 3)
+        ab = k + sgn * gb
+        at = k + sgn * (math.pi / 3.0 - gt)
+        base = np.column_stack([self.base_radius_m * np.cos(ab), self.base_radius_m * np.sin(ab), np.zeros(6)])
+        top = np.column_stack([self.top_radius_m * np.cos(at), self.top_radius_m * np.sin(at), np.zeros(6)])
+        return base, top
 
 
 class Powertrain(_Frozen):
@@ -499,4 +575,9 @@ class Design(_Frozen):
             )
         if self.hexapod.top_plate_mass_kg >= self.platform.mass_kg:
             raise ValueError("hexapod.top_plate_mass_kg must be less than platform.mass_kg")
+        h, p = self.hexapod, self.platform
+        for axis in ("roll", "pitch"):
+            if getattr(h, f"top_plate_inertia_{axis}_kgm2") >= getattr(p, f"inertia_{axis}_kgm2"):
+                raise ValueError(f"hexapod.top_plate_inertia_{axis}_kgm2 must be less than platform.inertia_{axis}_kgm2 "
+                                 "(the platform's inertia includes the top plate)")
         return self

@@ -235,3 +235,116 @@ def acceptable_floor_bars(by_exceedance, asphalt_phi_m3: float, floor_phi_m3: fl
     ax.grid(True, axis="y", which="both", alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+# --------------------------------------------------------------------------------------------
+# hexapod control (06-hexapod.md)
+# --------------------------------------------------------------------------------------------
+
+
+def hexapod_bode(control_design, dofs=("heave", "pitch"), f_hz: np.ndarray | None = None):
+    """Bode plots of the disturbance behaviour DB, the manipulation reaction MRB and the CLC open
+    loop ``G_0 = G_C G_act G_DT MRB`` per DoF (``control_design``: a
+    :class:`wmds.hexapod.ControlDesign`), 0.1-100 Hz."""
+    f = np.logspace(-1.0, 2.0, 1200) if f_hz is None else np.asarray(f_hz, float)
+    s = 2j * np.pi * f
+    act = control_design.actuator
+    fig, axes = plt.subplots(2, len(dofs), figsize=(4.2 * len(dofs), 6.0), sharex=True, squeeze=False)
+    for k, dof in enumerate(dofs):
+        plant, ctrl = control_design.plant.dof(dof), control_design.controllers[dof]
+        curves = {"DB (hexapod locked)": plant.db_response(s), "MRB": plant.mrb_response(s),
+                  "G_0 (CLC open loop)": ctrl.response(s) * act.response(s) * plant.mrb_response(s)}
+        for (name, h), c in zip(curves.items(), ("C0", "C1", "C3")):
+            axes[0, k].semilogx(f, 20.0 * np.log10(np.abs(h)), color=c, lw=1.0, label=name)
+            axes[1, k].semilogx(f, np.degrees(np.unwrap(np.angle(h))), color=c, lw=1.0)
+        axes[0, k].axhline(0.0, color="0.5", lw=0.6)
+        axes[1, k].axhline(-180.0, color="0.5", lw=0.6, ls="--")
+        axes[0, k].set_title(dof)
+        axes[0, k].set_ylabel("magnitude, dB")
+        axes[1, k].set_ylabel("phase, deg")
+        axes[1, k].set_xlabel("frequency, Hz")
+        for ax in axes[:, k]:
+            ax.grid(True, which="both", alpha=0.3)
+            ax.set_xlim(f[0], f[-1])
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def _db_array(values) -> np.ndarray:
+    """A (nested) list of dB values with None (unstable) as a masked array."""
+    a = np.array([[np.nan if v is None else float(v) for v in row] for row in values], float)
+    return np.ma.masked_invalid(a)
+
+
+def hexapod_robustness(rob, dof: str = "heave"):
+    """Relative attenuation (dB) of the fixed CLC design of ``dof`` over natural-frequency and
+    damping factors of the plant (unstable cells hatched), and against the dead time for every
+    DoF (``rob``: a :class:`wmds.hexapod.Robustness`)."""
+    import matplotlib.colors as mcolors
+
+    ff, df = np.asarray(rob.frequency_factors, float), np.asarray(rob.damping_factors, float)
+    grid = _db_array(getattr(rob, dof).attenuation_db)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.4), gridspec_kw={"width_ratios": [1.25, 1.0]})
+
+    def edges(x: np.ndarray) -> np.ndarray:
+        if x.size == 1:
+            return np.array([x[0] * 0.95, x[0] * 1.05])
+        mid = 0.5 * (x[1:] + x[:-1])
+        return np.concatenate([[x[0] - (mid[0] - x[0])], mid, [x[-1] + (x[-1] - mid[-1])]])
+
+    fe, de = edges(ff), edges(df)
+    ax1.add_patch(plt.Rectangle((fe[0], de[0]), fe[-1] - fe[0], de[-1] - de[0], facecolor="0.85",
+                                hatch="xx", edgecolor="0.55", lw=0, label="unstable"))
+    lim = float(np.max(np.abs(grid))) if grid.count() else 1.0
+    norm = mcolors.TwoSlopeNorm(vcenter=0.0, vmin=-max(lim, 1e-3), vmax=max(lim, 1e-3))
+    mesh = ax1.pcolormesh(fe, de, grid, cmap="RdBu_r", norm=norm, shading="flat")
+    fig.colorbar(mesh, ax=ax1, label="20 log10 Λ, dB (< 0: control attenuates)")
+    ax1.plot([1.0], [1.0], marker="+", color="k", ms=12, mew=1.5, ls="", label="nominal plant")
+    ax1.set_xlim(fe[0], fe[-1])
+    ax1.set_ylim(de[0], de[-1])
+    ax1.set_xlabel("natural-frequency factor")
+    ax1.set_ylabel("damping-ratio factor")
+    ax1.set_title(f"{dof}: {rob.variant} design, dead time {rob.dead_time_s * 1e3:g} ms")
+    ax1.legend(fontsize=8, loc="upper right")
+    t_ms = np.asarray(rob.dead_times_s, float) * 1e3
+    for k, name in enumerate(("heave", "pitch", "roll")):
+        d = getattr(rob, name)
+        y = np.array([np.nan if v is None else float(v) for v in d.dead_time_attenuation_db])
+        ax2.plot(t_ms, y, "o-", color=f"C{k}", ms=3, lw=1.0,
+                 label=f"{name} (break-even {d.dead_time_break_even_s * 1e3:g} ms)")
+    ax2.axhline(0.0, color="0.3", lw=0.8)
+    ax2.axvline(rob.dead_time_s * 1e3, color="0.5", ls="--", lw=0.8, label="design dead time")
+    ax2.set_xlabel("dead time, ms")
+    ax2.set_ylabel("20 log10 Λ, dB (gaps: unstable)")
+    ax2.set_title("nominal plant against the dead time")
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def hexapod_requirements(req):
+    """Largest leg stroke, velocity and acceleration against the floor's roughness, each with its
+    limit (``req``: a :class:`wmds.studies.HexapodRequirements`)."""
+    phi = np.array([r.roughness_coefficient_m3 for r in req.rows]) * 1e6
+    ok = np.array([r.within_limits for r in req.rows], bool)
+    panels = (("stroke from mid-stroke, m", [r.stroke_m for r in req.rows], req.stroke_limit_m),
+              ("leg velocity, m/s", [r.velocity_mps for r in req.rows], req.velocity_limit_mps),
+              ("leg acceleration, m/s²", [r.acceleration_mps2 for r in req.rows], req.acceleration_limit_mps2))
+    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.8))
+    for ax, (label, values, limit) in zip(axes, panels):
+        v = np.asarray(values, float)
+        ax.loglog(phi, v, "-", color="C0", lw=1.0)
+        ax.loglog(phi[ok], v[ok], "o", color="C0", ms=4, label="all legs within limits")
+        if np.any(~ok):
+            ax.loglog(phi[~ok], v[~ok], "x", color="C3", ms=6, mew=1.5, label="a limit exceeded")
+        ax.axhline(limit, color="C3", ls="--", lw=1.0, label=f"limit {limit:g}")
+        ax.set_xlabel("roughness coefficient, cm³")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"{req.design}: hexapod use with {req.control} ({req.minutes:g} min drive, s = {req.scale:g})",
+                 fontsize=10)
+    fig.tight_layout()
+    return fig

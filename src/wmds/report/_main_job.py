@@ -20,6 +20,7 @@ from wmds.report._summary import (
     MainJobDepthGauge,
     MainJobEnergy,
     MainJobFloor,
+    MainJobHexapod,
     MainJobHorizontal,
     MainJobLatency,
     MainJobPerception,
@@ -35,6 +36,7 @@ from wmds.studies import (
     acceptable_surface,
     floor_excitation,
     floor_overview,
+    hexapod_requirements,
     horizontal_run,
     running_total_vibration,
     vertical_params,
@@ -50,6 +52,18 @@ HORIZONTAL_SCALE = 0.7
 VERTICAL_SEEDS = 3
 #: Record of tyre loads for the report's indirect disturbances [chosen]: 1 min keeps `wmds run` quick.
 REPORT_DISTURBANCE_MINUTES = 1.0
+
+#: Exceedances of the report's acceptable-floor estimate (with and without control).
+REPORT_EXCEEDANCES = (0.0, 0.1, 0.5)
+#: Control of the report's acceptable floor with the hexapod [chosen]: the designed CLC.
+REPORT_CONTROL = "clc-ideal"
+#: Urban drive of the report's hexapod-requirements sweep [chosen]: 2 min keeps `wmds run` quick.
+REQUIREMENTS_MINUTES = 2.0
+
+
+def _acceptable_params(control: str = "none") -> AcceptableSurfaceParams:
+    """The acceptable-surface parameters of the report (the vertical and the hexapod section)."""
+    return AcceptableSurfaceParams(disturbance_minutes=REPORT_DISTURBANCE_MINUTES, control=control)
 
 
 def _design_section(design: Design) -> Section:
@@ -192,7 +206,7 @@ def _horizontal_section(design: Design, seed: int):
 def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, MainJobVertical]:
     from scipy import signal
 
-    params = AcceptableSurfaceParams(disturbance_minutes=REPORT_DISTURBANCE_MINUTES)
+    params = _acceptable_params()
     vp = vertical_params(design, params.tyre)
     pl = run.platform
     exc = floor_excitation(design, motion.t_s, pl.t_s, pl["x_m"], pl["y_m"], pl["psi_rad"], seed=seed, params=params)
@@ -207,7 +221,7 @@ def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, 
         psd[name] = signal.welch(aw, fs=fs, nperseg=8192)
     threshold = design.perception.vibration_total_mps2
     share = float(np.mean(a_v > threshold))
-    acc = acceptable_surface(design, exceedance=[0.0, 0.1, 0.5], seeds=VERTICAL_SEEDS, floor_seed0=seed,
+    acc = acceptable_surface(design, exceedance=list(REPORT_EXCEEDANCES), seeds=VERTICAL_SEEDS, floor_seed0=seed,
                              motion=motion, horizontal=run, params=params)
     asphalt = acc.asphalt
     zero = acc.by_exceedance[0]
@@ -268,6 +282,264 @@ def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, 
             exceedance_share=acc.exceedance_share, weber_ratio_max=acc.weber_ratio_max,
             tilt_deg_max=acc.tilt_deg_max, direction_deviation_deg_max=acc.direction_deviation_deg_max,
             by_exceedance=acc.by_exceedance, asphalt=acc.asphalt, scale=acc.scale, minutes=acc.minutes),
+    )
+    return sec, data
+
+
+_DOF_NAMES = ("heave", "pitch", "roll")
+
+
+def _margin_cell(x: float, fmt: str) -> str:
+    """A margin or an attenuation for a table: '–' where it is infinite (no crossover)."""
+    return f"{x:{fmt}}" if math.isfinite(x) else "–"
+
+
+def _usage_per_exceedance(acc, exceedance: float):
+    """Largest hexapod use over the seeds on the acceptable floors of ``exceedance``
+    (``(stroke_m, velocity_mps, acceleration_mps2, within_limits)``, None without control)."""
+    uses = [pt.by_exceedance[f"{exceedance:g}"].hexapod for pt in acc.seeds]
+    uses = [u for u in uses if u is not None]
+    if not uses:
+        return None
+    return (max(u.stroke_m for u in uses), max(u.velocity_mps for u in uses),
+            max(u.acceleration_mps2 for u in uses), all(u.within_limits for u in uses))
+
+
+def _exceeded(stroke_m, velocity_mps, acceleration_mps2, req) -> list[str]:
+    """Names of the hexapod limits a use reaches or exceeds (stroke: strict, like the study)."""
+    out = []
+    if stroke_m >= req.stroke_limit_m:
+        out.append("stroke")
+    if velocity_mps > req.velocity_limit_mps:
+        out.append("velocity")
+    if acceleration_mps2 > req.acceleration_limit_mps2:
+        out.append("acceleration")
+    return out
+
+
+def _attenuation_phrase(lam: float) -> str:
+    db = 20.0 * math.log10(lam)
+    return f"{'attenuates' if lam < 1.0 else 'amplifies'} {{}} by {abs(db):.1f} dB"
+
+
+def _hexapod_section(design: Design, motion, run, seed: int, without) -> tuple[Section, MainJobHexapod]:
+    """Run the hexapod studies of the report and build its section; ``without`` is the vertical
+    section's acceptable floor without control (:class:`MainJobAcceptable`)."""
+    from wmds import hexapod
+
+    ctrl = hexapod.design_control(design)
+    rob = hexapod.robustness(design, variant="robust")
+    acc = acceptable_surface(design, exceedance=list(REPORT_EXCEEDANCES), seeds=VERTICAL_SEEDS, floor_seed0=seed,
+                             motion=motion, horizontal=run, params=_acceptable_params(REPORT_CONTROL),
+                             disturbances=False)
+    req = hexapod_requirements(design, minutes=REQUIREMENTS_MINUTES, seed=seed, scale=HORIZONTAL_SCALE)
+    return _hexapod_section_from(ctrl, rob, without, acc, req)
+
+
+def _hexapod_section_from(ctrl, rob, without, acc, req) -> tuple[Section, MainJobHexapod]:
+    """The hexapod section from its studies' results: ``ctrl`` a :class:`wmds.hexapod.ControlDesign`
+    (with its plant, controllers and actuator), ``rob`` a :class:`wmds.hexapod.Robustness`,
+    ``without`` / ``acc`` the acceptable floor without / with control (``acc`` an
+    :class:`wmds.studies.AcceptableSurface`), ``req`` a :class:`wmds.studies.HexapodRequirements`."""
+    tau_ms = ctrl.dead_time_s * 1e3
+    clc = {d: getattr(ctrl.clc, d) for d in _DOF_NAMES}
+    olc = {d: getattr(ctrl.olc, d) for d in _DOF_NAMES}
+    bw = {"heave": ctrl.command_bandwidth_hz, "pitch": ctrl.command_bandwidth_pitch_hz,
+          "roll": ctrl.command_bandwidth_roll_hz}
+
+    # --- verdict: CLC, OLC -------------------------------------------------------------------
+    clc_parts = []
+    for d, c in clc.items():
+        if not c.stable:
+            clc_parts.append(f"is UNSTABLE in {d}")
+        else:
+            clc_parts.append(_attenuation_phrase(c.relative_attenuation).format(d)
+                             + f" with {_margin_cell(c.phase_margin_deg, '.0f')}° phase margin")
+    olc_parts = []
+    for d, o in olc.items():
+        if not o.stable_without_dead_time:
+            olc_parts.append(f"is unstable in {d} even without dead time")
+        elif not o.stable:
+            olc_parts.append(f"is unstable in {d}")
+        elif o.relative_attenuation is None:
+            olc_parts.append(f"gives no attenuation in {d}")
+        else:
+            olc_parts.append(_attenuation_phrase(o.relative_attenuation).format(d))
+    h0 = olc["heave"].relative_attenuation_without_dead_time
+    verdict_control = (
+        f"CLC ({ctrl.variant}) " + ", ".join(clc_parts) + "; OLC " + ", ".join(olc_parts)
+        + f" with the {tau_ms:g} ms dead time"
+        + ("" if h0 is None or tau_ms == 0 else
+           " (without dead time OLC " + _attenuation_phrase(h0).format("heave") + ")")
+        + f". Heave command bandwidth {ctrl.command_bandwidth_hz:.2g} Hz."
+    )
+
+    # --- verdict: robustness -----------------------------------------------------------------
+    f_end = float(max(rob.frequency_factors)) - 1.0
+    t_end = float(max(rob.dead_times_s))
+    rh = rob.heave
+    inc = rh.max_stable_frequency_increase
+    verdict_robust = (
+        f"The {rob.variant} CLC design stays stable in heave for natural-frequency increases up to "
+        + (f"at least {inc:+.0%} (the end of the sweep)" if inc >= f_end else f"{inc:+.0%}")
+        + f" and beats no control up to a dead time (design: {rob.dead_time_s * 1e3:g} ms) of "
+        + ", ".join(f"{getattr(rob, d).dead_time_break_even_s * 1e3:g} ms ({d})" for d in _DOF_NAMES)
+        + (f" (sweep up to {t_end * 1e3:g} ms)." if any(getattr(rob, d).dead_time_break_even_s >= t_end
+                                                          for d in _DOF_NAMES) else ".")
+    )
+
+    # --- verdict: acceptable floor with control ----------------------------------------------
+    phi0, phic = without.roughness_coefficient_m3, acc.roughness_coefficient_m3
+    use = acc.hexapod
+    asphalt = acc.asphalt
+    verdict_acc = (
+        f"With {acc.control} the acceptable floor (0 % of the time above the threshold) is {phic * 1e6:.3g} cm^3 "
+        f"(class {acc.iso8608_class}, depth gauge over 4 m {acc.depth_gauge_4m_m * 1e3:.3g} mm), "
+        f"{phic / phi0:.3g} times the {phi0 * 1e6:.3g} cm^3 without control; asphalt (2 mm) is "
+        + ("acceptable with control." if asphalt.acceptable else
+           f"not acceptable with control ({asphalt.roughness_coefficient_m3 / phic:.3g} times too rough).")
+    )
+    if use is not None:
+        over = _exceeded(use.stroke_m, use.velocity_mps, use.acceleration_mps2, req)
+        verdict_acc += (
+            f" On it the hexapod uses at most {use.stroke_m * 1e3:.3g} mm of its ±{use.stroke_limit_m * 1e3:g} mm "
+            f"stroke, {use.velocity_mps:.3g} of {use.velocity_limit_mps:g} m/s and {use.acceleration_mps2:.3g} of "
+            f"{use.acceleration_limit_mps2:g} m/s^2: "
+            + ("within its limits." if use.within_limits else
+               f"its {', '.join(over) or 'limits'} limit is EXCEEDED.")
+        )
+
+    # --- verdict: requirements ---------------------------------------------------------------
+    rows_r = sorted(req.rows, key=lambda r: r.roughness_coefficient_m3)
+    ok_phi = req.roughest_within_limits_m3
+    bad = [r for r in rows_r if not r.within_limits]
+    if ok_phi is None:
+        verdict_req = (f"The hexapod exceeds a limit on every floor of the sweep, from "
+                       f"{rows_r[0].roughness_coefficient_m3 * 1e6:.3g} cm^3 on.")
+    elif not bad:
+        verdict_req = (f"The hexapod stays within its limits on every floor of the sweep, up to "
+                       f"{ok_phi * 1e6:.3g} cm^3 (class {surface.iso8608_class(ok_phi)}).")
+    else:
+        first = bad[0]
+        over = _exceeded(first.stroke_m, first.velocity_mps, first.acceleration_mps2, req)
+        monotone = all(r.within_limits for r in rows_r if r.roughness_coefficient_m3 <= ok_phi)
+        verdict_req = (
+            (f"The hexapod stays within its limits up to {ok_phi * 1e6:.3g} cm^3 (class "
+             f"{surface.iso8608_class(ok_phi)})" if monotone else
+             f"The roughest floor of the sweep with every leg within its limits is {ok_phi * 1e6:.3g} cm^3 (class "
+             f"{surface.iso8608_class(ok_phi)}), but not every smoother one is")
+            + f"; at {first.roughness_coefficient_m3 * 1e6:.3g} cm^3 (class {first.iso8608_class}) its "
+            + (", ".join(over) or "limit") + (" exceeds its limit." if len(over) <= 1 else " exceed their limits.")
+        )
+    verdict = f"{verdict_control} {verdict_acc} {verdict_req} {verdict_robust}"
+
+    # --- tables -----------------------------------------------------------------------------
+    att_rows = []
+    for d in _DOF_NAMES:
+        c, o = clc[d], olc[d]
+        att_rows.append([
+            d, _margin_cell(c.relative_attenuation, ".3g"), _margin_cell(c.relative_attenuation_db, ".2f"),
+            _margin_cell(c.phase_margin_deg, ".1f"), _margin_cell(c.gain_margin_db, ".2f"),
+            "yes" if c.stable else "NO", "yes" if o.stable_without_dead_time else "no", "yes" if o.stable else "no",
+            "–" if o.relative_attenuation is None else f"{o.relative_attenuation:.3g}", f"{bw[d]:.3g}",
+        ])
+    rob_rows = [[d, f"{getattr(rob, d).max_stable_frequency_increase:+.0%}",
+                 f"{getattr(rob, d).dead_time_break_even_s * 1e3:g}"] for d in _DOF_NAMES]
+    lim_s, lim_v, lim_a = req.stroke_limit_m, req.velocity_limit_mps, req.acceleration_limit_mps2
+    without_by_e = {r.exceedance: r for r in without.by_exceedance}
+    acc_rows = []
+    for r in acc.by_exceedance:
+        w = without_by_e.get(r.exceedance)
+        u = _usage_per_exceedance(acc, r.exceedance)
+        acc_rows.append([
+            f"{r.exceedance:.0%}", "" if w is None else f"{w.roughness_coefficient_m3 * 1e6:.3g}",
+            f"{r.roughness_coefficient_m3 * 1e6:.3g}", f"{r.depth_gauge_4m_m * 1e3:.3g}", r.iso8608_class,
+            *(["", "", "", ""] if u is None else
+              [f"{u[0] * 1e3:.3g}", f"{u[1]:.3g}", f"{u[2]:.3g}", "yes" if u[3] else "NO"]),
+        ])
+    req_rows = [[f"{r.roughness_coefficient_m3 * 1e6:.3g}", r.iso8608_class, f"{r.depth_gauge_4m_m * 1e3:.3g}",
+                 f"{r.stroke_m * 1e3:.3g}", f"{r.velocity_mps:.3g}", f"{r.acceleration_mps2:.3g}",
+                 f"{r.a_v_max_mps2:.3g}", "yes" if r.within_limits else "NO"] for r in rows_r]
+    limits = f"stroke ±{lim_s * 1e3:g} mm, velocity {lim_v:g} m/s, acceleration {lim_a:g} m/s²"
+    sec = Section(
+        "Hexapod: active vertical-dynamics control",
+        verdict=verdict,
+        paragraphs=[
+            "The hexapod between the tyre-sprung platform and the cockpit cancels the floor's vibration. "
+            "Closed-loop control (CLC): the IMU on the top plate measures its motion, the lead compensator "
+            "G_C (zero pair at the origin, pole pair at the MRB zero) commands the hexapod, whose actuators "
+            "G_act follow after the dead time G_DT; the open loop is G_0 = G_C G_act G_DT MRB and the "
+            "controlled disturbance response DB / (1 + G_0). Open-loop compensation (OLC) commands the "
+            "negative measured bottom-plate motion. Λ is the weighted r.m.s. acceleration of the top plate "
+            "controlled / hexapod locked (Wk heave, We pitch and roll, 0.5-80 Hz, floor PSD ~ f^-2); "
+            "Λ < 1 (negative dB) means control helps. Stability from the Nyquist criterion with the exact "
+            "dead time (docs: <code>wmds control design</code>, <code>wmds control robustness</code>).",
+            f"Acceptable floor with control: the same search as in the vertical section ({VERTICAL_SEEDS} floor "
+            f"seeds, the same drive) on the nonlinear time-domain model with the six actuators, kinematics, "
+            f"sample and hold, dead time and limits (<code>wmds acceptable-surface --control {acc.control}</code>). "
+            f"Requirements: the legs' largest stroke, velocity and acceleration on floors of increasing "
+            f"roughness, {req.minutes:g} min urban drive at s = {req.scale:g}, {req.control} "
+            f"(<code>wmds hexapod requirements</code>).",
+        ],
+        tables=[
+            Table(f"Attenuation per DoF (CLC {ctrl.variant}, dead time {tau_ms:g} ms)",
+                  ["DoF", "CLC Λ", "CLC Λ, dB", "phase margin, deg", "gain margin, dB", "CLC stable",
+                   "OLC stable without dead time", f"OLC stable with {tau_ms:g} ms", "OLC Λ",
+                   "command bandwidth, Hz"], att_rows),
+            Table(f"Robustness of the {rob.variant} CLC",
+                  ["DoF", "largest stable natural-frequency increase", "break-even dead time, ms"], rob_rows),
+            Table(f"Acceptable floor with and without control (s = {acc.scale:g}, {acc.control}); "
+                  f"hexapod use on it, largest over the seeds ({limits})",
+                  ["allowed time above threshold", "roughness without control, cm^3", "with control, cm^3",
+                   "depth gauge 4 m with control, mm", "ISO 8608 class with control", "stroke, mm",
+                   "velocity, m/s", "acceleration, m/s²", "within limits"], acc_rows),
+            Table(f"Hexapod requirements against roughness ({req.control}; {limits})",
+                  ["roughness, cm^3", "ISO 8608 class", "depth gauge 4 m, mm", "stroke, mm", "velocity, m/s",
+                   "acceleration, m/s²", "a_v max, m/s²", "within limits"], req_rows),
+        ],
+        figures=[
+            figure_from_matplotlib(figures.hexapod_bode(ctrl),
+                                   "Bode plots of DB, MRB and the CLC open loop G_0 (heave, pitch)"),
+            figure_from_matplotlib(figures.hexapod_robustness(rob),
+                                   "Robustness of the CLC: Λ over natural-frequency and damping factors (heave; "
+                                   "hatched: unstable) and against the dead time"),
+            figure_from_matplotlib(figures.hexapod_requirements(req),
+                                   "Largest leg stroke, velocity and acceleration against roughness, with the limits"),
+        ],
+    )
+
+    def gm(x: float) -> float | None:
+        return x if math.isfinite(x) else None
+
+    per_dof = {}
+    for d in _DOF_NAMES:
+        c, o = clc[d], olc[d]
+        per_dof |= {f"clc_{d}_relative_attenuation": c.relative_attenuation,
+                    f"clc_{d}_relative_attenuation_db": c.relative_attenuation_db,
+                    f"clc_{d}_phase_margin_deg": c.phase_margin_deg, f"clc_{d}_gain_margin_db": gm(c.gain_margin_db),
+                    f"clc_{d}_stable": c.stable, f"olc_{d}_stable_without_dead_time": o.stable_without_dead_time,
+                    f"olc_{d}_stable": o.stable, f"olc_{d}_relative_attenuation": o.relative_attenuation,
+                    f"robust_{d}_max_stable_frequency_increase": getattr(rob, d).max_stable_frequency_increase,
+                    f"robust_{d}_dead_time_break_even_s": getattr(rob, d).dead_time_break_even_s}
+    data = MainJobHexapod(
+        control_variant=ctrl.variant, dead_time_s=ctrl.dead_time_s, command_bandwidth_hz=ctrl.command_bandwidth_hz,
+        robustness_variant=rob.variant, robust_frequency_increase_sweep_end=f_end,
+        acceptable_control=acc.control,
+        acceptable_roughness_without_control_m3=phi0, acceptable_roughness_with_control_m3=phic,
+        acceptable_roughness_with_control_m3_range=acc.roughness_coefficient_m3_range,
+        acceptable_depth_gauge_4m_with_control_m=acc.depth_gauge_4m_m,
+        acceptable_iso8608_class_with_control=acc.iso8608_class,
+        asphalt_acceptable_with_control=acc.asphalt.acceptable,
+        acceptable_by_exceedance_with_control=acc.by_exceedance,
+        hexapod_stroke_used_m=None if use is None else use.stroke_m,
+        hexapod_velocity_used_mps=None if use is None else use.velocity_mps,
+        hexapod_acceleration_used_mps2=None if use is None else use.acceleration_mps2,
+        hexapod_stroke_limit_m=lim_s, hexapod_velocity_limit_mps=lim_v, hexapod_acceleration_limit_mps2=lim_a,
+        hexapod_within_limits=None if use is None else use.within_limits,
+        requirements_minutes=req.minutes, requirements_control=req.control, requirements_rows=tuple(rows_r),
+        requirements_roughest_within_limits_m3=ok_phi,
+        requirements_roughest_within_limits_class=None if ok_phi is None else surface.iso8608_class(ok_phi),
+        **per_dof,
     )
     return sec, data
 
@@ -417,7 +689,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
     design = load_design(design_name)
-    steps = ["floor", "relation", "horizontal", "vertical", "energy", "latency", "perception", "report"]
+    steps = ["floor", "relation", "horizontal", "vertical", "hexapod", "energy", "latency", "perception", "report"]
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
                   disable=not progress, transient=True) as bar:
         task = bar.add_task("wmds run: floor", total=len(steps))
@@ -429,6 +701,8 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         hor_sec, hor_data, motion, run = _horizontal_section(design, seed)
         bar.update(task, advance=1, description="wmds run: vertical dynamics and the acceptable floor")
         ver_sec, ver_data = _vertical_section(design, motion, run, seed)
+        bar.update(task, advance=1, description="wmds run: hexapod control and the floor with control")
+        hex_sec, hex_data = _hexapod_section(design, motion, run, seed, ver_data.acceptable)
         bar.update(task, advance=1, description="wmds run: power and energy")
         en_sec, en_data = _energy_section(design, run)
         bar.update(task, advance=1, description="wmds run: motion-cue latency")
@@ -436,7 +710,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         bar.update(task, advance=1, description="wmds run: perception")
         perc_sec, perc_data = _perception_section(design)
         bar.update(task, advance=1, description="wmds run: report")
-        sections = [_design_section(design), floor_sec, hor_sec, ver_sec, en_sec, lat_sec, perc_sec]
+        sections = [_design_section(design), floor_sec, hor_sec, ver_sec, hex_sec, en_sec, lat_sec, perc_sec]
         write_report(out_dir / "report.html", f"wmds report: {design.name}", sections,
                      {"wmds": __version__, "design": design.name, "floor seed": str(seed)})
         summary = MainJobSummary(
@@ -447,6 +721,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
                                                    asphalt_roughness_coefficient_m3=asphalt_phi),
             horizontal=hor_data,
             vertical=ver_data,
+            hexapod=hex_data,
             energy=en_data,
             latency=lat_data,
             perception=perc_data,

@@ -9,7 +9,7 @@ from typing import Any
 from wmds._results import Result, json_field
 from wmds.design import PerceptionThresholds
 from wmds.latency import LatencyVerdict
-from wmds.studies import AsphaltComparison, ExceedanceSummary
+from wmds.studies import AsphaltComparison, ExceedanceSummary, RequirementRow
 
 
 @dataclass(frozen=True)
@@ -181,6 +181,122 @@ class MainJobVertical(Result):
 
 
 @dataclass(frozen=True)
+class MainJobHexapod(Result):
+    """Vertical-dynamics control by the hexapod (06-hexapod.md): the CLC design and OLC analysis
+    of :func:`wmds.hexapod.design_control`, the robustness of :func:`wmds.hexapod.robustness`,
+    the acceptable floor with control, and the legs' use against roughness
+    (:func:`wmds.studies.hexapod_requirements`).
+
+    Attributes
+    ----------
+    control_variant : str
+        CLC variant of the design ("ideal").
+    dead_time_s : float, s
+        Dead time the loops were designed and analysed with.
+    clc_<dof>_relative_attenuation : float
+        Lambda of CLC (controlled / locked weighted r.m.s.), DoF heave, pitch, roll.
+    clc_<dof>_relative_attenuation_db : float, dB
+    clc_<dof>_phase_margin_deg : float, deg
+    clc_<dof>_gain_margin_db : float or None, dB
+        None: no phase crossover below 0 dB (infinite).
+    clc_<dof>_stable : bool
+    olc_<dof>_stable_without_dead_time, olc_<dof>_stable : bool
+        Open-loop compensation stable without / with the dead time.
+    olc_<dof>_relative_attenuation : float or None
+        Lambda of OLC with the dead time (None: unstable).
+    command_bandwidth_hz : float, Hz
+        Pre-filtered heave command response within +-3 dB up to this frequency.
+    robustness_variant : str
+        Variant of the robustness maps ("robust").
+    robust_<dof>_max_stable_frequency_increase : float
+        Largest relative natural-frequency increase (0.3 = +30 %) the robust loop stays stable
+        at (the sweep's end when it never fails).
+    robust_frequency_increase_sweep_end : float
+        The largest increase of the sweep.
+    robust_<dof>_dead_time_break_even_s : float, s
+        Largest dead time up to which the robust CLC still beats no control.
+    acceptable_roughness_without_control_m3, acceptable_roughness_with_control_m3 : float, m^3
+        Acceptable roughness (exceedance 0, median over seeds) with the hexapod locked and with
+        CLC (``control``).
+    acceptable_roughness_with_control_m3_range : tuple of 2 float, m^3
+    acceptable_depth_gauge_4m_with_control_m : float, m
+    acceptable_iso8608_class_with_control : str
+    acceptable_control : str
+        The control of the acceptable floor ("clc-ideal").
+    asphalt_acceptable_with_control : bool
+    acceptable_by_exceedance_with_control : tuple of wmds.studies.ExceedanceSummary
+    hexapod_stroke_used_m, hexapod_velocity_used_mps, hexapod_acceleration_used_mps2 : float
+        Largest leg use over the seeds on the acceptable floors with control (exceedance 0).
+    hexapod_stroke_limit_m, hexapod_velocity_limit_mps, hexapod_acceleration_limit_mps2 : float
+    hexapod_within_limits : bool
+    requirements_minutes : float, min
+        Length of the drive of the requirements sweep.
+    requirements_control : str
+    requirements_rows : tuple of wmds.studies.RequirementRow
+    requirements_roughest_within_limits_m3 : float or None, m^3
+        Roughest floor of the sweep with every leg within its limits (None: none).
+    requirements_roughest_within_limits_class : str or None
+        Its ISO 8608 class.
+    """
+
+    control_variant: str
+    dead_time_s: float
+    clc_heave_relative_attenuation: float
+    clc_heave_relative_attenuation_db: float
+    clc_heave_phase_margin_deg: float
+    clc_heave_gain_margin_db: float | None
+    clc_heave_stable: bool
+    clc_pitch_relative_attenuation: float
+    clc_pitch_relative_attenuation_db: float
+    clc_pitch_phase_margin_deg: float
+    clc_pitch_gain_margin_db: float | None
+    clc_pitch_stable: bool
+    clc_roll_relative_attenuation: float
+    clc_roll_relative_attenuation_db: float
+    clc_roll_phase_margin_deg: float
+    clc_roll_gain_margin_db: float | None
+    clc_roll_stable: bool
+    olc_heave_stable_without_dead_time: bool
+    olc_heave_stable: bool
+    olc_heave_relative_attenuation: float | None
+    olc_pitch_stable_without_dead_time: bool
+    olc_pitch_stable: bool
+    olc_pitch_relative_attenuation: float | None
+    olc_roll_stable_without_dead_time: bool
+    olc_roll_stable: bool
+    olc_roll_relative_attenuation: float | None
+    command_bandwidth_hz: float
+    robustness_variant: str
+    robust_heave_max_stable_frequency_increase: float
+    robust_pitch_max_stable_frequency_increase: float
+    robust_roll_max_stable_frequency_increase: float
+    robust_frequency_increase_sweep_end: float
+    robust_heave_dead_time_break_even_s: float
+    robust_pitch_dead_time_break_even_s: float
+    robust_roll_dead_time_break_even_s: float
+    acceptable_control: str
+    acceptable_roughness_without_control_m3: float
+    acceptable_roughness_with_control_m3: float
+    acceptable_roughness_with_control_m3_range: tuple[float, float]
+    acceptable_depth_gauge_4m_with_control_m: float
+    acceptable_iso8608_class_with_control: str
+    asphalt_acceptable_with_control: bool
+    acceptable_by_exceedance_with_control: tuple[ExceedanceSummary, ...]
+    hexapod_stroke_used_m: float | None
+    hexapod_velocity_used_mps: float | None
+    hexapod_acceleration_used_mps2: float | None
+    hexapod_stroke_limit_m: float
+    hexapod_velocity_limit_mps: float
+    hexapod_acceleration_limit_mps2: float
+    hexapod_within_limits: bool | None
+    requirements_minutes: float
+    requirements_control: str
+    requirements_rows: tuple[RequirementRow, ...]
+    requirements_roughest_within_limits_m3: float | None
+    requirements_roughest_within_limits_class: str | None
+
+
+@dataclass(frozen=True)
 class MainJobEnergy(Result):
     """Energy of the urban drive (values of the powertrain's energy summary).
 
@@ -269,6 +385,7 @@ class MainJobSummary(Result):
     depth_gauge_relation : MainJobDepthGauge
     horizontal : MainJobHorizontal
     vertical : MainJobVertical
+    hexapod : MainJobHexapod
     energy : MainJobEnergy
     latency : MainJobLatency
     perception : MainJobPerception
@@ -282,6 +399,7 @@ class MainJobSummary(Result):
     depth_gauge_relation: MainJobDepthGauge
     horizontal: MainJobHorizontal
     vertical: MainJobVertical
+    hexapod: MainJobHexapod
     energy: MainJobEnergy
     latency: MainJobLatency
     perception: MainJobPerception

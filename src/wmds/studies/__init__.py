@@ -3,6 +3,8 @@ energy and scaling. Every study returns a typed result (a frozen dataclass, ``to
 ``--json``)."""
 
 from wmds.studies._acceptable import (
+    HexapodUsage,
+    hexapod_response,
     ASPHALT_DEPTH_GAUGE_M,
     AcceptableSurface,
     AcceptableSurfaceGrid,
@@ -35,6 +37,12 @@ from wmds.studies._acceptable import (
 )
 from wmds.studies._energy import SESSION_H_DEFAULT, EnergyCriterion, EnergyStudy, EnergySummary, energy_study
 from wmds.studies._floor import DEFAULT_FLOOR_ROUGHNESS_M3, DEFAULT_FLOOR_WAVINESS, FloorOverview, floor_overview
+from wmds.studies._requirements import (
+    DEFAULT_ROUGHNESSES_M3,
+    HexapodRequirements,
+    RequirementRow,
+    hexapod_requirements,
+)
 from wmds.studies._horizontal import HorizontalRun, HorizontalSummary, horizontal_run
 from wmds.studies._scaling import (
     COMMAND_QUANTITIES,
@@ -50,6 +58,12 @@ from wmds.studies._scaling import (
 )
 
 __all__ = [
+    "DEFAULT_ROUGHNESSES_M3",
+    "HexapodRequirements",
+    "RequirementRow",
+    "hexapod_requirements",
+    "HexapodUsage",
+    "hexapod_response",
     # floor overview
     "DEFAULT_FLOOR_ROUGHNESS_M3",
     "DEFAULT_FLOOR_WAVINESS",

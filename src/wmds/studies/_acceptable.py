@@ -44,6 +44,7 @@ from wmds._geometry import plane_through
 from wmds._io import atomic_write_text, json_default
 from wmds._results import Result, json_field
 from wmds.design import G, Design
+from wmds.hexapod import CONTROLS, HexapodVerticalModel
 from wmds.perception import direction_deviation, evaluate_vibration, weber_ratio
 from wmds.platform import WheelDrive, quasi_static_wheel_loads
 from wmds.surface import DEFAULT_PATH_SPACING_M, SurfaceField, iso8608_class, path_track_heights
@@ -96,6 +97,11 @@ class AcceptableSurfaceParams:
     static_directions : int
         Directions of the sustained acceleration checked for the static disturbances [chosen 72,
         every 5 deg].
+    control : {"none", "clc-ideal", "clc-robust", "olc"}
+        Vertical-dynamics control by the hexapod (06-hexapod.md): "none" is the tyre-sprung
+        model alone (the hexapod locked); otherwise the nonlinear time-domain model with the six
+        actuators, kinematics, sample and hold, dead time and limits
+        (:class:`wmds.hexapod.HexapodVerticalModel`), the driver's head on the top plate.
     """
 
     tyre: str = "solid"
@@ -111,10 +117,13 @@ class AcceptableSurfaceParams:
     disturbance_speed_mps: float = 1.0
     disturbance_minutes: float = 2.0
     static_directions: int = 72
+    control: str = "none"
 
     def __post_init__(self) -> None:
         if self.tyre not in ("solid", "linear"):
             raise ParameterError(f"tyre {self.tyre!r}: use 'solid' (nonlinear) or 'linear'")
+        if self.control not in CONTROLS:
+            raise ParameterError(f"control {self.control!r}: use one of {', '.join(CONTROLS)}")
         for name in ("waviness", "omega_min_rad_m", "omega_max_rad_m", "spacing_m", "rtol", "tau_s",
                      "disturbance_speed_mps", "disturbance_minutes"):
             v = getattr(self, name)
@@ -187,11 +196,23 @@ def vertical_response(vp: VerticalParams, exc: FloorExcitation, roughness_m3: fl
     return simulate_vertical(vp, exc.t_s, h, hd, initial_state=floor_state(vp, h[0], hd[0]))
 
 
+def hexapod_response(model: HexapodVerticalModel, exc: FloorExcitation, roughness_m3: float):
+    """The vertical model with hexapod on the floor of roughness ``roughness_m3``, starting at rest
+    on it: a :class:`wmds.hexapod.HexapodVerticalResult`."""
+    k = math.sqrt(roughness_m3)
+    h, hd = exc.h_m * k, exc.h_dot_mps * k
+    inputs = {f"h{i + 1}_m": h[:, i] for i in range(3)} | {f"h_dot{i + 1}_mps": hd[:, i] for i in range(3)}
+    return model.simulate(exc.t_s, inputs, model.floor_state(h[0], hd[0]))
+
+
 def running_total_vibration(res, *, tau_s: float = 1.0) -> np.ndarray:
-    """a_v(t), m/s^2: the running total vibration value at the head of a VerticalResult: z with
-    Wk, pitch and roll with We and the factors 0.40 and 0.63 m/rad (ISO 2631-1)."""
-    ev = evaluate_vibration(res.t_s, {"z": res["head_a_z_mps2"], "pitch": res["pitch_acc_radps2"],
-                                      "roll": res["roll_acc_radps2"]}, tau_s=tau_s)
+    """a_v(t), m/s^2: the running total vibration value at the head of a VerticalResult (or of a
+    HexapodVerticalResult: the top plate's rotations): z with Wk, pitch and roll with We and the
+    factors 0.40 and 0.63 m/rad (ISO 2631-1)."""
+    top = "top_pitch_acc_radps2" in res.names  # the hexapod model: the head rides on the top plate
+    ev = evaluate_vibration(res.t_s, {"z": res["head_a_z_mps2"],
+                                      "pitch": res["top_pitch_acc_radps2" if top else "pitch_acc_radps2"],
+                                      "roll": res["top_roll_acc_radps2" if top else "roll_acc_radps2"]}, tau_s=tau_s)
     return np.asarray(ev.running_total_vibration_value_mps2)
 
 
@@ -580,6 +601,36 @@ def indirect_disturbances(design: Design, dt_s: float, forces_n: np.ndarray, acc
 
 
 @dataclass(frozen=True)
+class HexapodUsage(Result):
+    """What the hexapod used on a floor, against its limits (largest over the six legs).
+
+    Attributes
+    ----------
+    stroke_m : float, m
+        Largest |leg extension from mid-stroke|.
+    velocity_mps : float, m/s
+    acceleration_mps2 : float, m/s^2
+        Largest |mean leg acceleration over a step|.
+    stroke_limit_m : float, m
+        Half the stroke (the neutral pose is at mid-stroke).
+    velocity_limit_mps, acceleration_limit_mps2 : float
+    within_limits : bool
+        All three below their limits.
+    fk_failures : int
+        Samples whose forward kinematics did not converge.
+    """
+
+    stroke_m: float
+    velocity_mps: float
+    acceleration_mps2: float
+    stroke_limit_m: float
+    velocity_limit_mps: float
+    acceleration_limit_mps2: float
+    within_limits: bool
+    fk_failures: int
+
+
+@dataclass(frozen=True)
 class SeedExceedance(Result):
     """Acceptable roughness of one floor seed for one allowed exceedance.
 
@@ -595,6 +646,8 @@ class SeedExceedance(Result):
         Vertical simulations the search used for this exceedance.
     a_v_max_mps2 : float, m/s^2
         Largest a_v at ``roughness_coefficient_m3``.
+    hexapod : HexapodUsage or None
+        With control: what the hexapod used on that floor (left out of the JSON without).
     """
 
     roughness_coefficient_m3: float
@@ -602,6 +655,7 @@ class SeedExceedance(Result):
     exceedance_share: float
     evaluations: int
     a_v_max_mps2: float
+    hexapod: HexapodUsage | None = json_field(omit_if_none=True, default=None)
 
 
 @dataclass(frozen=True)
@@ -627,7 +681,8 @@ class SeedPoint(Result):
     def from_dict(cls, data: dict[str, Any]) -> SeedPoint:
         """The point from its :meth:`to_dict` form (as stored by the grid)."""
         return cls(seed=data["seed"], elapsed_s=data["elapsed_s"],
-                   by_exceedance={k: SeedExceedance(**v) for k, v in data["by_exceedance"].items()})
+                   by_exceedance={k: SeedExceedance(**{**v, "hexapod": HexapodUsage(**v["hexapod"])} if v.get("hexapod")
+                                                    else v) for k, v in data["by_exceedance"].items()})
 
 
 @dataclass(frozen=True)
@@ -747,6 +802,8 @@ class AcceptableSurface(Result):
         Design name.
     tyre : str
         "solid" or "linear" (JSON key ``tire``).
+    control : str
+        "none", "clc-ideal", "clc-robust" or "olc" (:class:`AcceptableSurfaceParams`).
     scale : float
         Motion scaling factor.
     minutes : float, min
@@ -766,6 +823,8 @@ class AcceptableSurface(Result):
         Largest static tilt and direction error.
     disturbances : FloorDisturbances or None
         The details of both disturbances.
+    hexapod : HexapodUsage or None
+        With control: the largest use over the seeds on the first exceedance's acceptable floors.
     elapsed_s : float, s
         Wall time.
     """
@@ -779,6 +838,7 @@ class AcceptableSurface(Result):
     exceedance_share: float
     design: str
     tyre: str = json_field(key="tire")
+    control: str
     scale: float
     minutes: float
     seeds: tuple[SeedPoint, ...]
@@ -790,6 +850,7 @@ class AcceptableSurface(Result):
     tilt_deg_max: float | None = json_field(omit_if_none=True)
     direction_deviation_deg_max: float | None = json_field(omit_if_none=True)
     disturbances: FloorDisturbances | None = json_field(omit_if_none=True)
+    hexapod: HexapodUsage | None = json_field(omit_if_none=True)
     elapsed_s: float
 
 
@@ -803,6 +864,8 @@ class AcceptableSurfaceGrid(Result):
         Design name.
     tyre : str
         "solid" or "linear" (JSON key ``tire``).
+    control : str
+        Vertical-dynamics control (:class:`AcceptableSurfaceParams`).
     waviness : float
         Waviness w of the floors.
     minutes : float, min
@@ -823,6 +886,7 @@ class AcceptableSurfaceGrid(Result):
 
     design: str
     tyre: str = json_field(key="tire")
+    control: str
     waviness: float
     minutes: float
     seeds: int
@@ -841,6 +905,19 @@ def _trajectory(design: Design, motion, scale: float, params: AcceptableSurfaceP
     return hr, (hr.platform.t_s, ch["x_m"], ch["y_m"], ch["psi_rad"])
 
 
+def _usage(design: Design, res, factor: float = 1.0) -> HexapodUsage:
+    """The hexapod's largest leg stroke, velocity and acceleration in ``res`` (times ``factor``)."""
+    h = design.hexapod
+    stroke = factor * max(res.leg_stroke_max_m)
+    vel = factor * max(res.leg_velocity_max_mps)
+    acc = factor * max(res.leg_acceleration_max_mps2)
+    return HexapodUsage(stroke_m=stroke, velocity_mps=vel, acceleration_mps2=acc, stroke_limit_m=h.stroke_m / 2.0,
+                        velocity_limit_mps=h.velocity_max_mps, acceleration_limit_mps2=h.acceleration_max_mps2,
+                        within_limits=bool(stroke < h.stroke_m / 2.0 and vel <= h.velocity_max_mps
+                                           and acc <= h.acceleration_max_mps2),
+                        fk_failures=int(res.fk_failures))
+
+
 def _seed_point(design: Design, vp: VerticalParams, motion, pose, seed: int, exceedances: Sequence[float],
                 params: AcceptableSurfaceParams, progress: Progress | None) -> SeedPoint:
     """Acceptable roughness on floor ``seed`` for every exceedance."""
@@ -848,13 +925,23 @@ def _seed_point(design: Design, vp: VerticalParams, motion, pose, seed: int, exc
     exc = floor_excitation(design, motion.t_s, *pose, seed=seed, params=params, progress=progress)
     threshold = design.perception.vibration_total_mps2
     linear = params.tyre == "linear"
+    hexapod = None
+    if params.control != "none":
+        hexapod = HexapodVerticalModel.from_design(design, control=params.control, linear=linear)
     stats: dict[float, tuple[float, float]] = {}
+    usage: dict[float, HexapodUsage] = {}
     base: dict[str, object] = {}
 
     def level(phi: float) -> dict[float, float]:
         if progress is not None:
             progress(f"seed {seed}: vertical simulation at {phi * 1e6:.3g} cm^3", 0.0)
-        a_v, _ = head_vibration(vp, exc, phi, tau_s=params.tau_s)
+        if hexapod is None:
+            a_v, _ = head_vibration(vp, exc, phi, tau_s=params.tau_s)
+        else:
+            res = hexapod_response(hexapod, exc, phi)
+            a_v = running_total_vibration(res, tau_s=params.tau_s)
+            usage[phi] = _usage(design, res)
+            base["res"] = res
         stats[phi] = (float(a_v.max()), float(np.mean(a_v > threshold)))
         if linear:
             base["a_v"], base["phi"] = a_v, phi
@@ -865,13 +952,17 @@ def _seed_point(design: Design, vp: VerticalParams, motion, pose, seed: int, exc
     per_e = {}
     for e, r in found.items():
         phi = r.roughness_coefficient_m3
-        if linear:  # exact: a_v scales with sqrt(Phi)
+        use = None
+        if linear:  # exact: a_v scales with sqrt(Phi) (with the hexapod: while no limit is reached)
             a_v = base["a_v"] * math.sqrt(phi / base["phi"])
             a_max, share = float(a_v.max()), float(np.mean(a_v > threshold))
+            if hexapod is not None:
+                use = _usage(design, base["res"], math.sqrt(phi / base["phi"]))
         else:
             a_max, share = stats[phi]
+            use = usage.get(phi)
         per_e[f"{e:g}"] = SeedExceedance(roughness_coefficient_m3=phi, upper_m3=r.upper_m3, exceedance_share=share,
-                                         evaluations=r.evaluations, a_v_max_mps2=a_max)
+                                         evaluations=r.evaluations, a_v_max_mps2=a_max, hexapod=use)
     return SeedPoint(seed=seed, by_exceedance=per_e, elapsed_s=time.perf_counter() - t0)
 
 
@@ -986,6 +1077,7 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
         **_fields_of(first),
         design=design.name,
         tyre=p.tyre,
+        control=p.control,
         scale=scale,
         minutes=float(motion.t_s[-1] - motion.t_s[0]) / 60.0,
         seeds=tuple(points),
@@ -1000,8 +1092,20 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
         tilt_deg_max=None if dist is None else dist.static.tilt_deg_max,
         direction_deviation_deg_max=None if dist is None else dist.static.direction_deviation_deg_max,
         disturbances=dist,
+        hexapod=_worst_usage([pt.by_exceedance[f"{first.exceedance:g}"].hexapod for pt in points]),
         elapsed_s=time.perf_counter() - t_start,
     )
+
+
+def _worst_usage(uses) -> HexapodUsage | None:
+    uses = [u for u in uses if u is not None]
+    if not uses:
+        return None
+    return HexapodUsage(stroke_m=max(u.stroke_m for u in uses), velocity_mps=max(u.velocity_mps for u in uses),
+                        acceleration_mps2=max(u.acceleration_mps2 for u in uses), stroke_limit_m=uses[0].stroke_limit_m,
+                        velocity_limit_mps=uses[0].velocity_limit_mps,
+                        acceleration_limit_mps2=uses[0].acceleration_limit_mps2,
+                        within_limits=all(u.within_limits for u in uses), fk_failures=sum(u.fk_failures for u in uses))
 
 
 def disturbances_on_floor(design: Design, vp: VerticalParams, motion, pose, roughness_m3: float, *, seed: int,
@@ -1101,6 +1205,6 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
                 progress(f"s = {s:g}: seed {seed} done", done / total)
         for e in es:
             rows.append(GridRow(scale=s, **_fields_of(_summarise(points, e, relation))))
-    return AcceptableSurfaceGrid(design=design.name, tyre=p.tyre, waviness=p.waviness, minutes=minutes, seeds=seeds,
+    return AcceptableSurfaceGrid(design=design.name, tyre=p.tyre, control=p.control, waviness=p.waviness, minutes=minutes, seeds=seeds,
                                  scales=tuple(scs), exceedances=tuple(es), rows=tuple(rows), points_reused=reused,
                                  asphalt_roughness_coefficient_m3=float(relation.roughness(ASPHALT_DEPTH_GAUGE_M)))

@@ -4,6 +4,8 @@
   reduction, damping and loss of contact), its linearisation (:func:`linear_matrices`,
   :func:`state_space`, :func:`modes`), the accelerations at the driver's head
   (:func:`head_acceleration`).
+- Kernel: :func:`body_derivatives` (numba; the body's derivatives for models built on it, such
+  as the hexapod's).
 - Simulation: :class:`VerticalModel` (stepped model: ``initial_state``/``floor_state``, ``step``,
   ``simulate`` over the floor heights ``h1_m, h2_m, h3_m``), :class:`VerticalState`,
   :class:`VerticalResult`; the array shortcut :func:`simulate_vertical` with :func:`floor_state`.
@@ -35,6 +37,7 @@ from wmds.vertical._identify import (
     hilbert_damping,
     natural_frequency_psd,
 )
+from wmds.vertical._kernels import body_derivatives
 from wmds.vertical._model import (
     Mode,
     VerticalParams,
@@ -74,6 +77,7 @@ __all__ = [
     "modes",
     "state_space",
     # simulation
+    "body_derivatives",
     "CHANNELS",
     "HEIGHTS",
     "RATES",

@@ -50,7 +50,10 @@ def tyre_force(p, delta, delta_dot):  # pragma: no cover - jitted
 
 
 @njit(cache=True)
-def _rhs(p, x, h, hd, out, forces):  # pragma: no cover - jitted
+def body_derivatives(p, x, h, hd, out, forces):  # pragma: no cover - jitted
+    """Derivatives ``out`` (6,) of the body state ``x`` = (z, theta, phi and their rates) of the
+    model ``p`` (layout :data:`PAR`) on the floor heights ``h`` (3,) and rates ``hd`` under the
+    wheels, accelerations from static equilibrium; the three tyre forces into ``forces``, N."""
     z, th, ph, zd, thd, phd = x[0], x[1], x[2], x[3], x[4], x[5]
     fz = 0.0
     mth = 0.0
@@ -120,22 +123,22 @@ def vertical_run(p, h, hd, slope_rates, dt, st, out):  # pragma: no cover - jitt
                     hd0[j] = hdn[j]  # one slope over the whole interval
                 have_k1 = False
             if not have_k1:
-                _rhs(p, x, h0, hd0, k1, f)
+                body_derivatives(p, x, h0, hd0, k1, f)
             for j in range(3):
                 hm[j] = 0.5 * (h0[j] + hn[j])
                 hdm[j] = 0.5 * (hd0[j] + hdn[j])
             for j in range(N_DOF):
                 xt[j] = x[j] + 0.5 * dt * k1[j]
-            _rhs(p, xt, hm, hdm, k2, f)
+            body_derivatives(p, xt, hm, hdm, k2, f)
             for j in range(N_DOF):
                 xt[j] = x[j] + 0.5 * dt * k2[j]
-            _rhs(p, xt, hm, hdm, k3, f)
+            body_derivatives(p, xt, hm, hdm, k3, f)
             for j in range(N_DOF):
                 xt[j] = x[j] + dt * k3[j]
-            _rhs(p, xt, hn, hdn, k4, f)
+            body_derivatives(p, xt, hn, hdn, k4, f)
             for j in range(N_DOF):
                 x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-        _rhs(p, x, hn, hdn, k1, f)
+        body_derivatives(p, x, hn, hdn, k1, f)
         have_k1 = True
         for j in range(N_DOF):
             out[k, OUT.z_m + j] = x[j]
