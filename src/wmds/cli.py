@@ -89,6 +89,15 @@ def run(
         f"{acc.depth_gauge_4m_m * 1e3:.3g} mm, class {acc.iso8608_class}; asphalt (2 mm) is "
         + ("acceptable" if acc.asphalt.acceptable else "too rough")
     )
+    hx = summary.hexapod
+    out.print(
+        f"  hexapod: CLC heave Lambda {hx.clc_heave_relative_attenuation:.2f} ({hx.clc_heave_relative_attenuation_db:+.1f} dB, "
+        f"PM {hx.clc_heave_phase_margin_deg:.0f} deg), OLC at {hx.dead_time_s * 1e3:.0f} ms "
+        + ("stable" if hx.olc_heave_stable else "UNSTABLE")
+        + f"; acceptable floor with control {hx.acceptable_roughness_with_control_m3 * 1e6:.3g} cm^3 (without "
+        f"{hx.acceptable_roughness_without_control_m3 * 1e6:.3g}), hexapod "
+        + ("within its limits" if hx.hexapod_within_limits else "BEYOND its limits")
+    )
     en, lat = summary.energy, summary.latency
     out.print(
         f"  energy: {en.energy_per_hour_kwh:.2f} kWh per hour, peak {en.peak_power_w / 1e3:.1f} kW, run time "
