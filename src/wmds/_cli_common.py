@@ -5,12 +5,14 @@ so the groups register on the app without an import cycle."""
 from __future__ import annotations
 
 import json
+import math
 import sys
 from typing import Annotated, Any
 
 import typer
 from rich.console import Console
 
+from wmds._errors import ParameterError
 from wmds._io import json_default
 
 out = Console(soft_wrap=True)
@@ -27,3 +29,14 @@ def print_json(data: Any) -> None:
     if hasattr(data, "to_dict"):
         data = data.to_dict()
     sys.stdout.write(json.dumps(data, indent=2, allow_nan=False, default=json_default) + "\n")
+
+
+def parse_floats(text: str, option: str) -> list[float]:
+    """Comma-separated finite numbers of option ``option`` (ParameterError otherwise)."""
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ParameterError(f"{option} {text!r}: give comma-separated numbers, e.g. 0,0.1,0.5") from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ParameterError(f"{option} {text!r}: give at least one finite number")
+    return values

@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, err, out, print_json
+from wmds._cli_common import JsonOpt, err, out, parse_floats, print_json
 from wmds._errors import ParameterError
 
 DesignOpt = Annotated[str, typer.Option(help="Preset name or design TOML file.")]
@@ -149,7 +149,9 @@ def register(app: typer.Typer) -> None:
         from wmds.studies import DEFAULT_ROUGHNESSES_M3, hexapod_requirements
 
         _check_choice("control", control, ("clc-ideal", "clc-robust", "olc"))
-        phis = DEFAULT_ROUGHNESSES_M3 if roughness is None else _floats(roughness, "--roughness")
+        phis = DEFAULT_ROUGHNESSES_M3 if roughness is None else parse_floats(roughness, "--roughness")
+        if any(v <= 0 for v in phis):
+            raise ParameterError(f"--roughness {roughness!r}: give positive roughness coefficients, m^3")
         if seed < 0:
             raise ParameterError(f"--seed {seed}: give a non-negative integer")
         if out_dir is not None:
@@ -271,18 +273,6 @@ def register(app: typer.Typer) -> None:
 def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
         raise ParameterError(f"--{name} {value!r}: use one of {', '.join(choices)}")
-
-
-def _floats(text: str, option: str) -> list[float]:
-    import math
-
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ParameterError(f"{option} {text!r}: give comma-separated numbers, e.g. 1e-8,1e-7") from None
-    if not values or not all(math.isfinite(v) and v > 0 for v in values):
-        raise ParameterError(f"{option} {text!r}: give positive finite numbers")
-    return values
 
 
 def _writable_dir(path: Path) -> None:

@@ -17,7 +17,7 @@ import typer
 from rich.text import Text
 
 from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_vertical_tools
-from wmds._cli_common import JsonOpt, err, out, print_json
+from wmds._cli_common import JsonOpt, err, out, parse_floats, print_json
 from wmds._errors import ParameterError, WmdsError
 from wmds._io import json_default
 
@@ -554,14 +554,6 @@ def vertical_modes(
 # --------------------------------------------------------------------------------------------
 
 
-def _parse_floats(text: str, option: str) -> list[float]:
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ParameterError(f"{option} {text!r}: give comma-separated numbers, e.g. 0,0.1,0.5") from None
-    if not values or not all(math.isfinite(v) for v in values):
-        raise ParameterError(f"{option} {text!r}: give at least one finite number")
-    return values
 
 
 @app.command("acceptable-surface")
@@ -592,7 +584,7 @@ def acceptable_surface_cmd(
 
     d = load_design(design)
     params = AcceptableSurfaceParams(tyre=tyre, control=control)
-    exceedances = _parse_floats(exceed, "--exceed") if not grid else [0.0, 0.1, 0.5]
+    exceedances = parse_floats(exceed, "--exceed") if not grid else [0.0, 0.1, 0.5]
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
                   disable=as_json, transient=True) as bar:
         task = bar.add_task("acceptable surface", total=1.0)
@@ -601,7 +593,7 @@ def acceptable_surface_cmd(
             bar.update(task, description=description, completed=fraction)
 
         if grid:
-            result = acceptable_surface_grid(d, scales=_parse_floats(scales, "--scales"), exceedances=exceedances,
+            result = acceptable_surface_grid(d, scales=parse_floats(scales, "--scales"), exceedances=exceedances,
                                              minutes=minutes, seeds=seeds, scenario_seed=scenario_seed,
                                              params=params, out_dir=out_dir, progress=progress)
         else:

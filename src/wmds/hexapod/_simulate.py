@@ -20,14 +20,13 @@ from numpy.typing import ArrayLike
 from wmds._errors import ParameterError
 from wmds._model import ModelState, one_sample, run_times, step_time
 from wmds._signals import Signals
-from wmds._validate import signal
 from wmds.design import Design
 from wmds.hexapod._actuator import ActuatorBank, ActuatorParams
 from wmds.hexapod._control import ControlSettings, LeadCompensator, design_control
 from wmds.hexapod._kinematics import Hexapod
 from wmds.hexapod._plant import DOFS
 from wmds.hexapod._sim_kernels import HOUT, HPAR, HSTATE, MAX_DELAY_STEPS, MODES, N_CTRL, hexapod_vertical_run
-from wmds.vertical import HEIGHTS, RATES, VerticalParams, floor_state, head_acceleration
+from wmds.vertical import HEIGHTS, RATES, VerticalParams, floor_inputs, floor_state, head_acceleration
 
 CHANNELS = tuple(n for n in HOUT.all_names if n != "f_n")[:9] + ("f1_n", "f2_n", "f3_n") + tuple(
     n for n in HOUT.all_names if n != "f_n")[9:]
@@ -225,16 +224,8 @@ class HexapodVerticalModel:
             With ``state`` after the last sample (resuming from it equals one pass).
         """
         t, dt = run_times(t_s, state, dt_s)
-        missing = [c for c in HEIGHTS if c not in inputs]
-        if missing:
-            raise ParameterError(f"inputs need {', '.join(HEIGHTS)} (floor height under each wheel, m); "
-                                 f"missing {', '.join(missing)}")
-        h = np.column_stack([signal(inputs[c], name=c, n=t.size) for c in HEIGHTS])
-        given = [c for c in RATES if c in inputs]
-        if given and len(given) != 3:
-            raise ParameterError(f"give all of {', '.join(RATES)} or none")
-        hd = np.column_stack([signal(inputs[c], name=c, n=t.size) for c in RATES]) if given else h
-        return self._run(t, dt, h, hd, not given, state)
+        h, hd, slope_rates = floor_inputs(inputs, t.size)
+        return self._run(t, dt, h, hd, slope_rates, state)
 
     def _run(self, t, dt, h, hd, slope_rates, state) -> HexapodVerticalResult:
         hp, base, top, bank, ca, cb, cc, cd = self._arrays(dt)

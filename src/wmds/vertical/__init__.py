@@ -53,6 +53,7 @@ from wmds.vertical._simulate import (
     VerticalModel,
     VerticalResult,
     VerticalState,
+    floor_inputs,
     floor_state,
     simulate_vertical,
 )
@@ -84,6 +85,7 @@ __all__ = [
     "VerticalModel",
     "VerticalResult",
     "VerticalState",
+    "floor_inputs",
     "floor_state",
     "simulate_vertical",
     # identification

@@ -114,16 +114,8 @@ class VerticalModel:
             continues ``simulate(t[:k], ...)`` exactly.
         """
         t, dt = run_times(t_s, state, dt_s)
-        missing = [c for c in HEIGHTS if c not in inputs]
-        if missing:
-            raise ParameterError(f"inputs need {', '.join(HEIGHTS)} (floor height under each wheel, m); "
-                                 f"missing {', '.join(missing)}")
-        h = np.column_stack([signal(inputs[c], name=c, n=t.size) for c in HEIGHTS])
-        given = [c for c in RATES if c in inputs]
-        if given and len(given) != 3:
-            raise ParameterError(f"give all of {', '.join(RATES)} or none")
-        hd = np.column_stack([signal(inputs[c], name=c, n=t.size) for c in RATES]) if given else h
-        return self._run(t, dt, h, hd, not given, state)
+        h, hd, slope_rates = floor_inputs(inputs, t.size)
+        return self._run(t, dt, h, hd, slope_rates, state)
 
     def _run(self, t, dt, h, hd, slope_rates, state) -> VerticalResult:
         st = (state or self.initial_state()).writable()
@@ -137,6 +129,29 @@ class VerticalModel:
         lost = int(np.count_nonzero((rows[:, OUT.f_n:OUT.f_n + 3] <= 0.0).any(axis=1)))
         base = state or VerticalState(STATE.empty())
         return VerticalResult(t, ch, contact_lost=lost, state=base.after(st, t[-1], dt, t.size))
+
+
+def floor_inputs(inputs: Mapping[str, ArrayLike], n: int) -> tuple[NDArray[np.float64], NDArray[np.float64], bool]:
+    """The floor inputs of a model on the three wheels: ``(h, h_dot, slope_rates)``, (n, 3) each.
+
+    ``inputs`` holds :data:`HEIGHTS` and optionally all of :data:`RATES`; without the rates,
+    ``h_dot`` is ``h`` and ``slope_rates`` is True (the kernel takes the slope of each interval).
+
+    Raises
+    ------
+    ParameterError
+        A height channel missing, only some rates given, or a channel of the wrong length.
+    """
+    missing = [c for c in HEIGHTS if c not in inputs]
+    if missing:
+        raise ParameterError(f"inputs need {', '.join(HEIGHTS)} (floor height under each wheel, m); "
+                             f"missing {', '.join(missing)}")
+    h = np.column_stack([signal(inputs[c], name=c, n=n) for c in HEIGHTS])
+    given = [c for c in RATES if c in inputs]
+    if given and len(given) != 3:
+        raise ParameterError(f"give all of {', '.join(RATES)} or none")
+    hd = np.column_stack([signal(inputs[c], name=c, n=n) for c in RATES]) if given else h
+    return h, hd, not given
 
 
 def _state_values(dof: ArrayLike) -> NDArray[np.float64]:
