@@ -6,7 +6,8 @@ nonlinear solid tyres, six actuators with 4 sub-steps and limits, inverse and fo
 one core), `real_time_factor` (target >= 200: one hour in <= 18 s), and `speedup_vs_python`
 against the same kernel run as plain Python (`py_func`, the slow reference) in the same process.
 `control_design_s`: one `wmds.hexapod.design_control` (CLC for three DoFs with margins and
-Lambda, OLC analysis; target < 2 s). With `--point-minutes M` (default 60; 0 skips it) also one
+Lambda, OLC analysis; target < 2 s); `control_design_pneumatic_s` the same on the rigid rings
+(fourth-order plant, seven positions of the second zero scanned) and its ratio to the solid one. With `--point-minutes M` (default 60; 0 skips it) also one
 acceptable-floor point with control (`acceptable_surface`, control clc-ideal, one seed, an
 M-minute parcours at s = 0.7, the solid tyre, exceedance 0, no disturbances; target < 60 s) and
 the same point without control as the baseline.
@@ -58,6 +59,9 @@ def main() -> None:
     t0 = time.perf_counter()
     design_control(d)
     control_design_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    design_control(d, tire="pneumatic")
+    control_design_pneumatic_s = time.perf_counter() - t0
     model = HexapodVerticalModel.from_design(d, control="clc-ideal")
     arrays = model._arrays(DT)
     n = int(args.seconds / DT)
@@ -78,6 +82,8 @@ def main() -> None:
         "python_steps_per_s": m / python_s,
         "speedup_vs_python": steps_per_s / (m / python_s),
         "control_design_s": control_design_s,
+        "control_design_pneumatic_s": control_design_pneumatic_s,
+        "control_design_pneumatic_ratio_vs_solid": control_design_pneumatic_s / control_design_s,
         "target_real_time_factor": 200.0,
         "target_control_design_s": 2.0,
     }

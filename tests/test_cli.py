@@ -211,7 +211,18 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
                                       and lat["worst_iaclgain_s"] <= lat["verdict"]["iaclgain_limit_s"])
     # the typed summary's to_dict() (what --json prints) keeps the keys of summary.json before it
     assert set(summary) == {"wmds_version", "design", "floor", "depth_gauge_relation", "horizontal", "vertical", "hexapod",
-                            "energy", "latency", "perception", "elapsed_s"}
+                            "tyres", "energy", "latency", "perception", "elapsed_s"}
+    ty = summary["tyres"]
+    solid, pneumatic = ty["tyres"]
+    assert (solid["tyre"], pneumatic["tyre"]) == ("solid", "pneumatic")
+    # the report's tyre section searches the vertical section's first floor seed on the same drive
+    assert solid["acceptable_roughness_m3"] == pytest.approx(first, rel=1e-9)
+    assert ty["roughness_ratio"] == pytest.approx(pneumatic["acceptable_roughness_m3"] / solid["acceptable_roughness_m3"])
+    assert pneumatic["heave_frequency_hz"] < solid["heave_frequency_hz"]
+    assert pneumatic["tilt_deg_max"] > solid["tilt_deg_max"]  # the softer tyre tilts more
+    for t in ty["tyres"]:
+        assert t["acceptable_roughness_with_control_m3"] > t["acceptable_roughness_m3"]
+    assert "Tyres: solid against pneumatic" in html
     assert set(hor) == {"scale", "duration_s", "dt_s", "wall_time_s", "realtime_factor", "tracking_rms_mps2",
                         "mca_tracking_rms_mps2", "max_speed_mps", "max_distance_from_origin_m",
                         "max_friction_utilisation", "left_driving_area", "beyond_friction_s", "lift_off_s",

@@ -11,6 +11,10 @@ from wmds._cli_common import JsonOpt, err, out, parse_floats, print_json
 from wmds._errors import ParameterError
 
 DesignOpt = Annotated[str, typer.Option(help="Preset name or design TOML file.")]
+ControlTyreOpt = Annotated[str, typer.Option(
+    "--tire", "--tyre", help="Tyre: design (the design's own) | solid | solid-worn (the solid-tyre law, new or "
+                             "worn) | pneumatic (rigid rings; the second controller zero moves off the origin) | "
+                             "PATH of an MF-Swift .tir.")]
 
 
 def register(app: typer.Typer) -> None:
@@ -208,8 +212,7 @@ def register(app: typer.Typer) -> None:
     @control_app.command("design")
     def control_design(
         design: DesignOpt = "morpheus-vd2019",
-        tire: Annotated[str, typer.Option(help="Tyre: solid | solid-worn (the design's solid-tyre law, new or "
-                                              "worn, linearised in rolling).")] = "solid",
+        tire: ControlTyreOpt = "design",
         variant: Annotated[str, typer.Option(help="ideal | robust (controller pole damping).")] = "ideal",
         dead_time: Annotated[Optional[float], typer.Option(
             "--dead-time", help="Dead time to design for, s (default: the design's).")] = None,
@@ -217,18 +220,18 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Design closed-loop control (CLC) per DoF and analyse open-loop compensation (OLC)."""
         from wmds.design import load_design
-        from wmds.hexapod import CONTROL_TIRES, design_control
+        from wmds.hexapod import design_control, resolve_tire
 
-        _check_choice("tire", tire, CONTROL_TIRES)
         _check_choice("variant", variant, ("ideal", "robust"))
         d = load_design(design)
+        tire = resolve_tire(d, tire)
         res = design_control(d, tire=tire, variant=variant, dead_time_s=dead_time)
         if as_json:
             print_json(res)
             return
         out.print(f"[bold]{d.name}[/]: CLC ({variant}), {tire} tyre, dead time {res.dead_time_s * 1e3:.0f} ms, "
                   f"actuator K_x {res.actuator_position_gain_per_s:.1f} 1/s")
-        out.print("  DoF    Lambda          PM       GM      K       poles           stable   OLC (0 / tau)")
+        out.print("  DoF    Lambda          PM       GM      K       poles           zero     stable   OLC (0 / tau)")
         for dof in ("heave", "pitch", "roll"):
             c, o = getattr(res.clc, dof), getattr(res.olc, dof)
             gm = "  -  " if c.gain_margin_db == float("inf") else f"{c.gain_margin_db:4.1f}"
@@ -237,7 +240,7 @@ def register(app: typer.Typer) -> None:
                 olc_txt += f" (Lambda {o.relative_attenuation:.2f})"
             out.print(f"  {dof:6s} {c.relative_attenuation:5.3f} ({c.relative_attenuation_db:+5.1f} dB) "
                       f"{c.phase_margin_deg:5.1f} deg {gm} dB {c.gain:6.3f}  {c.pole_hz:5.2f} Hz/{c.pole_damping:.3f}  "
-                      f"{'yes' if c.stable else 'NO':6s}   {olc_txt}")
+                      f"{c.second_zero_hz:5.2f} Hz {'yes' if c.stable else 'NO':6s}   {olc_txt}")
         out.print(f"  command bandwidth (pre-filtered, +-3 dB): heave {res.command_bandwidth_hz:.1f} Hz, "
                   f"pitch {res.command_bandwidth_pitch_hz:.1f} Hz, roll {res.command_bandwidth_roll_hz:.1f} Hz; "
                   f"washout {res.washout.frequency_hz:g} Hz, damping {res.washout.damping:g}")
@@ -245,8 +248,7 @@ def register(app: typer.Typer) -> None:
     @control_app.command("robustness")
     def control_robustness(
         design: DesignOpt = "morpheus-vd2019",
-        tire: Annotated[str, typer.Option(help="Tyre: solid | solid-worn (the design's solid-tyre law, new or "
-                                              "worn, linearised in rolling).")] = "solid",
+        tire: ControlTyreOpt = "design",
         variant: Annotated[str, typer.Option(help="ideal | robust (controller pole damping).")] = "robust",
         dead_time: Annotated[Optional[float], typer.Option(
             "--dead-time", help="Dead time the controllers are designed for, s (default: the design's).")] = None,
@@ -255,11 +257,11 @@ def register(app: typer.Typer) -> None:
         """Relative attenuation (dB) of a fixed CLC design under natural-frequency, damping and
         dead-time deviations."""
         from wmds.design import load_design
-        from wmds.hexapod import CONTROL_TIRES, robustness
+        from wmds.hexapod import resolve_tire, robustness
 
-        _check_choice("tire", tire, CONTROL_TIRES)
         _check_choice("variant", variant, ("ideal", "robust"))
         d = load_design(design)
+        tire = resolve_tire(d, tire)
         with err.status("robustness maps", spinner="dots") if not as_json else _null():
             res = robustness(d, tire=tire, variant=variant, dead_time_s=dead_time)
         if as_json:

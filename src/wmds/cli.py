@@ -16,7 +16,7 @@ from typing import Annotated, Any, Optional
 import typer
 from rich.text import Text
 
-from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_vertical_tools
+from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_tyres, _cli_vertical_tools
 from wmds._cli_common import JsonOpt, TyreOpt, err, out, parse_floats, print_json
 from wmds._errors import ParameterError, WmdsError
 from wmds._io import json_default
@@ -97,6 +97,15 @@ def run(
         + f"; acceptable floor with control {hx.acceptable_roughness_with_control_m3 * 1e6:.3g} cm^3 (without "
         f"{hx.acceptable_roughness_without_control_m3 * 1e6:.3g}), hexapod "
         + ("within its limits" if hx.hexapod_within_limits else "BEYOND its limits")
+    )
+    ty = summary.tyres
+    t0, t1 = ty.tyres
+    out.print(
+        f"  tyres at s = {ty.scale:g}: {t1.tyre} tolerates {ty.roughness_ratio:.3g} times the {t0.tyre} tyre's floor "
+        f"({t1.acceptable_roughness_m3 * 1e6:.3g} against {t0.acceptable_roughness_m3 * 1e6:.3g} cm^3); with "
+        f"{ty.control} {t1.acceptable_roughness_with_control_m3 * 1e6:.3g} against "
+        f"{t0.acceptable_roughness_with_control_m3 * 1e6:.3g} cm^3; static tilt {t1.tilt_deg_max:.2g} against "
+        f"{t0.tilt_deg_max:.2g} deg"
     )
     en, lat = summary.energy, summary.latency
     out.print(
@@ -669,6 +678,7 @@ def acceptable_surface_cmd(
 _cli_scaling.register(app)
 _cli_power.register(app)
 _cli_vertical_tools.register(vertical_app)
+_cli_tyres.register(vertical_app)
 _cli_latency.register(app)
 _cli_hexapod.register(app)
 

@@ -231,4 +231,5 @@ def test_cli_control_bad_input(capsys):
     assert main(["control", "design", "--variant", "optimal"]) == 1
     assert "ideal" in capsys.readouterr().err
     assert main(["control", "design", "--dead-time", "-1"]) == 1
-    assert main(["control", "design", "--tire", "pneumatic"]) == 1
+    assert main(["control", "design", "--tire", "wooden"]) == 1
+    assert "solid-worn" in capsys.readouterr().err

@@ -61,6 +61,7 @@ from wmds.hexapod._control import (
     nyquist_stable,
     olc_dof,
     relative_attenuation,
+    resolve_tire,
     robustness,
 )
 from wmds.hexapod._plant import DOFS, DofPlant, HexapodPlant
@@ -116,6 +117,7 @@ __all__ = [
     "nyquist_stable",
     "olc_dof",
     "relative_attenuation",
+    "resolve_tire",
     "robustness",
     "CHANNELS",
     "CONTROLS",

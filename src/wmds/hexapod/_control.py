@@ -47,6 +47,7 @@ frequency (above the washout, which by design takes sustained set values back ou
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -73,6 +74,14 @@ class ControlSettings:
         Smallest phase margin the gain may leave (60 deg, the thesis).
     robust_pole_damping : float
         Controller pole damping of the "robust" design (0.10, the thesis).
+    robust_pole_damping_rings : float
+        The same for pneumatic tyres (rigid rings) [chosen 0.20: the thesis raises it for the
+        pneumatic tyre without a figure; see docs/hexapod.md].
+    ring_zero_factors : tuple of float
+        Rigid rings: candidate positions of the controller's second zero, as factors on the MRB
+        pole frequency (0: at the origin); the design keeps the one with the smallest Lambda
+        [chosen 0, 0.25 ... 2: the optimum is broad, between about 0.5 and 1.5, where Lambda
+        changes by under 0.5 dB between neighbours; docs/hexapod.md].
     band_hz : (float, float), Hz
         Band of the relative attenuation (0.5-80 Hz, the thesis).
     waviness : float
@@ -91,6 +100,8 @@ class ControlSettings:
 
     phase_margin_min_deg: float = 60.0
     robust_pole_damping: float = 0.10
+    robust_pole_damping_rings: float = 0.20
+    ring_zero_factors: tuple[float, ...] = (0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0)
     band_hz: tuple[float, float] = (0.5, 80.0)
     waviness: float = 2.0
     gain_bounds: tuple[float, float] = (1e-3, 1e3)
@@ -101,11 +112,15 @@ class ControlSettings:
     def __post_init__(self) -> None:
         if not (0.0 < self.phase_margin_min_deg < 180.0):
             raise ParameterError("phase_margin_min_deg must be in (0, 180) deg")
-        if not (0.0 < self.robust_pole_damping < 10.0):
-            raise ParameterError("robust_pole_damping must be in (0, 10)")
+        for name in ("robust_pole_damping", "robust_pole_damping_rings"):
+            if not (0.0 < getattr(self, name) < 10.0):
+                raise ParameterError(f"{name} must be in (0, 10)")
         lo, hi = self.band_hz
         if not (0.0 < lo < hi):
             raise ParameterError(f"band_hz {self.band_hz!r}: give 0 < low < high, Hz")
+        zf = self.ring_zero_factors
+        if not (len(zf) > 0 and all(math.isfinite(f) and f >= 0.0 for f in zf)):
+            raise ParameterError(f"ring_zero_factors {zf!r}: give one or more factors >= 0")
         if not (0.0 < self.gain_bounds[0] < self.gain_bounds[1]):
             raise ParameterError("gain_bounds: give 0 < low < high")
         if not (self.washout_frequency_hz > 0.0 and self.washout_damping > 0.0):
@@ -178,9 +193,11 @@ class ActuatorLoop:
 
 @dataclass(frozen=True)
 class LeadCompensator:
-    """``G_C(s) = K s^2 / (s^2 + 2 zeta_p omega_p s + omega_p^2)`` (zero pair at the origin),
-    followed by the washout on the set values ``W(s) = s^2 / (s^2 + 2 zeta_w omega_w s +
-    omega_w^2)`` (high-pass: the hexapod returns to its centre; ``washout_radps = 0``: none).
+    """``G_C(s) = K s (s + omega_z) / (s^2 + 2 zeta_p omega_p s + omega_p^2)``: the zero pair at
+    the origin (``omega_z = 0``, solid tyres) or its second zero moved off it to ``-omega_z``
+    (pneumatic tyres); followed by the washout on the set values ``W(s) = s^2 / (s^2 + 2 zeta_w
+    omega_w s + omega_w^2)`` (high-pass: the hexapod returns to its centre; ``washout_radps = 0``:
+    none).
 
     Attributes
     ----------
@@ -190,6 +207,8 @@ class LeadCompensator:
     pole_damping : float
     washout_radps : float, rad/s
     washout_damping : float
+    zero_radps : float, rad/s
+        omega_z, the second zero's distance from the origin (0: both zeros at the origin).
     """
 
     gain: float
@@ -197,29 +216,41 @@ class LeadCompensator:
     pole_damping: float
     washout_radps: float = 0.0
     washout_damping: float = 1.0
+    zero_radps: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.zero_radps) and self.zero_radps >= 0.0):
+            raise ParameterError(f"zero_radps = {self.zero_radps!r}: the second zero must lie at -omega_z, omega_z >= 0")
 
     @classmethod
     def for_plant(cls, plant: DofPlant, variant: str, gain: float = 1.0,
-                  settings: ControlSettings | None = None) -> LeadCompensator:
-        """Poles at the MRB zero: exact ("ideal") or with damping raised to the robust value;
-        the settings' washout."""
+                  settings: ControlSettings | None = None, zero_radps: float = 0.0) -> LeadCompensator:
+        """Poles at the MRB zero: exact ("ideal") or with damping raised to the robust value
+        (rigid rings: ``settings.robust_pole_damping_rings``); the settings' washout; the second
+        zero at ``-zero_radps``."""
         st = settings or ControlSettings()
         if variant == "ideal":
             zeta = plant.zero_damping
         elif variant == "robust":
-            zeta = max(plant.zero_damping, st.robust_pole_damping)
+            zeta = max(plant.zero_damping, st.robust_pole_damping_rings if plant.has_belt else st.robust_pole_damping)
         else:
             raise ParameterError(f"variant {variant!r}: use 'ideal' or 'robust'")
-        return cls(float(gain), plant.zero_radps, zeta, 2.0 * math.pi * st.washout_frequency_hz, st.washout_damping)
+        return cls(float(gain), plant.zero_radps, zeta, 2.0 * math.pi * st.washout_frequency_hz, st.washout_damping,
+                   float(zero_radps))
 
     def with_gain(self, gain: float) -> LeadCompensator:
         """The same compensator with another gain."""
         return replace(self, gain=float(gain))
 
+    @property
+    def numerator(self) -> list[float]:
+        """``K s (s + omega_z)``, highest power first."""
+        return [self.gain, self.gain * self.zero_radps, 0.0]
+
     def response(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """G_C W at complex frequencies ``s``."""
         w, z = self.pole_radps, self.pole_damping
-        g = self.gain * s * s / (s * s + 2.0 * z * w * s + w * w)
+        g = self.gain * s * (s + self.zero_radps) / (s * s + 2.0 * z * w * s + w * w)
         if self.washout_radps > 0.0:
             ww, zw = self.washout_radps, self.washout_damping
             g = g * s * s / (s * s + 2.0 * zw * ww * s + ww * ww)
@@ -228,7 +259,7 @@ class LeadCompensator:
     def tf(self) -> control.TransferFunction:
         """G_C W as a python-control transfer function."""
         w, z = self.pole_radps, self.pole_damping
-        g = control.tf([self.gain, 0.0, 0.0], [1.0, 2.0 * z * w, w * w])
+        g = control.tf(self.numerator, [1.0, 2.0 * z * w, w * w])
         if self.washout_radps > 0.0:
             ww, zw = self.washout_radps, self.washout_damping
             g = g * control.tf([1.0, 0.0, 0.0], [1.0, 2.0 * zw * ww, ww * ww])
@@ -275,7 +306,12 @@ def nyquist_stable(loop, dead_time_s: float) -> bool:
     """Closed loop ``1 / (1 + L)`` stable, for an open-loop-stable ``loop(s)`` (callable on
     complex frequencies, rad/s), from the winding of ``1 + L(j w)`` about the origin."""
     f = _frequency_grid(loop, dead_time_s)
-    r = 1.0 + loop(2j * np.pi * f)
+    return _winding_stable(loop(2j * np.pi * f))
+
+
+def _winding_stable(lv: NDArray[np.complex128]) -> bool:
+    """The Nyquist count on the loop's values ``lv`` on a grid from 0 Hz."""
+    r = 1.0 + lv
     if np.min(np.abs(r)) < 1e-9:
         return False
     winding = 2.0 * (np.unwrap(np.angle(r))[-1] - np.angle(r[0])) / (2.0 * np.pi)
@@ -305,7 +341,11 @@ class Margins:
 def loop_margins(loop, dead_time_s: float) -> Margins:
     """Phase and gain margins of ``loop(s)`` from a dense sweep (crossings refined linearly)."""
     f = _frequency_grid(loop, dead_time_s)[1:]
-    lv = loop(2j * np.pi * f)
+    return _margins(f, loop(2j * np.pi * f))
+
+
+def _margins(f: NDArray[np.float64], lv: NDArray[np.complex128]) -> Margins:
+    """Margins from the loop's values ``lv`` at the frequencies ``f`` > 0 (Hz)."""
     mag = np.abs(lv)
     pm, fc = math.inf, math.nan
     d = np.log(mag)
@@ -369,6 +409,8 @@ class ClcDof(Result):
         Controller gain K.
     pole_hz, pole_damping : float
         Controller pole pair (at the MRB zero).
+    second_zero_hz : float, Hz
+        Distance of the controller's second zero from the origin (0: both zeros at the origin).
     mrb_zero_hz, mrb_zero_damping, mrb_pole_hz, mrb_pole_damping : float
         The plant's MRB zero and pole pairs.
     """
@@ -382,6 +424,7 @@ class ClcDof(Result):
     gain: float
     pole_hz: float
     pole_damping: float
+    second_zero_hz: float
     mrb_zero_hz: float
     mrb_zero_damping: float
     mrb_pole_hz: float
@@ -486,33 +529,47 @@ def _evaluate(plant: DofPlant, ctrl: LeadCompensator, act: ActuatorLoop, st: Con
     def loop(s):
         return clc_loop_response(plant, ctrl, act, s)
 
-    stable = nyquist_stable(loop, act.dead_time_s)
+    f = _frequency_grid(loop, act.dead_time_s)  # one sweep for both the Nyquist count and the margins
+    lv = loop(2j * np.pi * f)
+    stable = _winding_stable(lv)
     lam = relative_attenuation(plant, lambda s: plant.db_response(s) / (1.0 + loop(s)), st) if stable else math.inf
-    return lam, loop_margins(loop, act.dead_time_s), stable
+    return lam, _margins(f[1:], lv[1:]), stable
 
 
 def design_gain(plant: DofPlant, variant: str, act: ActuatorLoop,
                 settings: ControlSettings | None = None) -> LeadCompensator:
     """The lead compensator of ``variant`` whose gain minimises Lambda subject to the phase
     margin and a stable loop: a log-spaced scan of the gain range, then golden-section
-    refinement inside the feasible neighbourhood of the best point."""
-    st = settings or ControlSettings()
-    base = LeadCompensator.for_plant(plant, variant, 1.0, st)
+    refinement inside the feasible neighbourhood of the best point. Solid tyres: both zeros at
+    the origin (the thesis); rigid rings: the second zero at each of ``settings.ring_zero_factors``
+    times the MRB pole frequency, scanned so, and the best of them refined."""
+    return _design_gain(plant, variant, act, settings or ControlSettings())
 
-    def cost(log_k: float) -> float:
-        ctrl = base.with_gain(math.exp(log_k))
-        lam, mg, stable = _evaluate(plant, ctrl, act, st)
-        return lam if (stable and mg.phase_margin_deg >= st.phase_margin_min_deg) else math.inf
 
+@functools.lru_cache(maxsize=64)
+def _design_gain(plant: DofPlant, variant: str, act: ActuatorLoop, st: ControlSettings) -> LeadCompensator:
+    """:func:`design_gain`, remembered: the design is a pure function of its (frozen) arguments,
+    and studies design the same loops once per point."""
+    factors = st.ring_zero_factors if plant.has_belt else (0.0,)
     grid = np.linspace(math.log(st.gain_bounds[0]), math.log(st.gain_bounds[1]), 49)
-    costs = np.array([cost(g) for g in grid])
-    if not np.any(np.isfinite(costs)):
+    best = (math.inf, None, None)
+    for fz in factors:
+        base = LeadCompensator.for_plant(plant, variant, 1.0, st, zero_radps=fz * plant.pole_radps)
+        costs = np.array([_gain_cost(plant, base, act, st, g) for g in grid])
+        i = int(np.argmin(costs))
+        if costs[i] < best[0]:
+            best = (costs[i], base, i)
+    if best[1] is None:
         raise ParameterError(f"{plant.dof}: no controller gain in {st.gain_bounds} gives a stable loop with a phase "
                              f"margin of {st.phase_margin_min_deg:g} deg; widen gain_bounds or lower the margin")
-    i = int(np.argmin(costs))
+    best_c, base, i = best
+
+    def cost(log_k: float) -> float:
+        return _gain_cost(plant, base, act, st, log_k)
+
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
     invphi = (math.sqrt(5.0) - 1.0) / 2.0
-    best_x, best_c = grid[i], costs[i]
+    best_x = grid[i]
     a, b = lo, hi
     c, d = b - invphi * (b - a), a + invphi * (b - a)
     fc, fd = cost(c), cost(d)
@@ -531,11 +588,17 @@ def design_gain(plant: DofPlant, variant: str, act: ActuatorLoop,
     return base.with_gain(math.exp(best_x))
 
 
+def _gain_cost(plant: DofPlant, base: LeadCompensator, act: ActuatorLoop, st: ControlSettings, log_k: float) -> float:
+    """Lambda of ``base`` at gain ``exp(log_k)``; inf where unstable or short of the phase margin."""
+    lam, mg, stable = _evaluate(plant, base.with_gain(math.exp(log_k)), act, st)
+    return lam if (stable and mg.phase_margin_deg >= st.phase_margin_min_deg) else math.inf
+
+
 def command_response(plant: DofPlant, ctrl: LeadCompensator, act: ActuatorLoop, s: NDArray[np.complex128]):
     """Set pose -> top-plate pose with the pre-filter (module docstring), at ``s``."""
     wm, zm = plant.pole_radps, plant.pole_damping
     c = ctrl.pole_radps**2 / (ctrl.gain * wm * wm)
-    prefilter = c * (s * s + 2.0 * zm * wm * s + wm * wm) / (s * s)
+    prefilter = c * (s * s + 2.0 * zm * wm * s + wm * wm) / (s * (s + ctrl.zero_radps))
     path = prefilter * replace(ctrl, washout_radps=0.0).response(s) * act.response(s) * plant.mrb_response(s)
     return path / (1.0 + clc_loop_response(plant, ctrl, act, s))
 
@@ -554,7 +617,7 @@ def _clc_dof(plant: DofPlant, ctrl: LeadCompensator, act: ActuatorLoop, st: Cont
         relative_attenuation=lam, relative_attenuation_db=20.0 * math.log10(lam) if math.isfinite(lam) else math.inf,
         phase_margin_deg=mg.phase_margin_deg, gain_margin_db=mg.gain_margin_db, crossover_hz=mg.crossover_hz,
         stable=stable, gain=ctrl.gain, pole_hz=ctrl.pole_radps / (2.0 * math.pi), pole_damping=ctrl.pole_damping,
-        mrb_zero_hz=plant.zero_radps / (2.0 * math.pi), mrb_zero_damping=plant.zero_damping,
+        second_zero_hz=ctrl.zero_radps / (2.0 * math.pi), mrb_zero_hz=plant.zero_radps / (2.0 * math.pi), mrb_zero_damping=plant.zero_damping,
         mrb_pole_hz=plant.pole_radps / (2.0 * math.pi), mrb_pole_damping=plant.pole_damping,
     )
 
@@ -577,18 +640,29 @@ def olc_dof(plant: DofPlant, act: ActuatorLoop, settings: ControlSettings | None
                   relative_attenuation_without_dead_time=out["0"][1])
 
 
-CONTROL_TIRES = ("solid", "solid-worn")
-"""Tyres the control design handles: the solid-tyre law, new or worn (linearised in rolling)."""
+CONTROL_TIRES = ("design", "solid", "solid-worn", "pneumatic")
+"""Tyres the control design handles (or the path of an MF-Swift ``.tir``): the solid-tyre law,
+new or worn, linearised in rolling; pneumatic tyres as rigid rings linearised at the static load;
+"design": the design's own (rings for ``kind = "pneumatic"``)."""
 
 
-def _check_tire(tire: str) -> str:
-    if tire not in CONTROL_TIRES:
-        raise ParameterError(f"tire {tire!r}: the control design handles {', '.join(CONTROL_TIRES)} so far; the "
-                             "pneumatic tyre's controller (second zero off the origin) is not designed yet")
-    return tire
+def resolve_tire(design: Design, tire: str) -> str:
+    """The tyre of the control design for ``tire`` ("design" resolved; a ``.tir`` path checked)."""
+    if tire == "design":
+        return "pneumatic" if design.wheel_unit.tyre.kind == "pneumatic" else "solid"
+    if tire in CONTROL_TIRES:
+        return tire
+    if str(tire).lower().endswith(".tir"):
+        from pathlib import Path
+
+        if not Path(tire).is_file():
+            raise ParameterError(f"tyre file {tire!r} not found")
+        return str(tire)
+    raise ParameterError(f"tire {tire!r}: the control design handles {', '.join(CONTROL_TIRES)} or the path of an "
+                         "MF-Swift .tir file")
 
 
-def design_control(design: Design, *, tire: str = "solid", variant: str = "ideal", dead_time_s: float | None = None,
+def design_control(design: Design, *, tire: str = "design", variant: str = "ideal", dead_time_s: float | None = None,
                    settings: ControlSettings | None = None) -> ControlDesign:
     """CLC designed per DoF (gain for the smallest Lambda at phase margin >= 60 deg), OLC
     analysed with and without the dead time, the pre-filtered command bandwidth, the washout.
@@ -596,8 +670,9 @@ def design_control(design: Design, *, tire: str = "solid", variant: str = "ideal
     Parameters
     ----------
     design : Design
-    tire : {"solid", "solid-worn"}
-        The design's solid-tyre law, new or worn, linearised at the static load in rolling.
+    tire : {"design", "solid", "solid-worn", "pneumatic"} or path of a ``.tir``
+        The design's solid-tyre law, new or worn, linearised at the static load in rolling; or
+        rigid rings (:data:`CONTROL_TIRES`), whose controllers move the second zero off the origin.
     variant : {"ideal", "robust"}
     dead_time_s : float, s, optional
         Dead time to design for (default: the design's).
@@ -605,7 +680,7 @@ def design_control(design: Design, *, tire: str = "solid", variant: str = "ideal
     """
     t0 = time.perf_counter()
     st = settings or ControlSettings()
-    _check_tire(tire)
+    tire = resolve_tire(design, tire)
     if variant not in ("ideal", "robust"):
         raise ParameterError(f"variant {variant!r}: use 'ideal' or 'robust'")
     plant = HexapodPlant.from_design(design, VerticalParams.from_design(design, tire))
@@ -687,7 +762,7 @@ class Robustness(Result):
     elapsed_s: float
 
 
-def robustness(design: Design, *, tire: str = "solid", variant: str = "robust", dead_time_s: float | None = None,
+def robustness(design: Design, *, tire: str = "design", variant: str = "robust", dead_time_s: float | None = None,
                frequency_factors=None, damping_factors=None, dead_times_s=None,
                settings: ControlSettings | None = None) -> Robustness:
     """Lambda (dB) of the fixed CLC design when the plant's natural frequency and damping drift

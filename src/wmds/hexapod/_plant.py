@@ -32,6 +32,7 @@ offset stays with the HBP, as in the thesis's decoupled model).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 
@@ -55,17 +56,34 @@ WEIGHTINGS = {"heave": "Wk", "pitch": "We", "roll": "We"}
 class DofPlant:
     """One DoF of the linearised vertical model with hexapod.
 
+    Solid tyres (``belt_inertia = 0``): the bottom plate sits on the tyre's spring-damper
+    ``C + D s``. Pneumatic tyres as rigid rings: the bottom plate sits on the sidewalls
+    ``K_b = C + D s``, which carry the belt (``m_b``), which rolls on the residual spring-damper
+    ``K_r = C_r + D_r s``. With the tyre force ``F = A(s) H - B(s) Z_B`` on the bottom plate,
+
+        solid:  A = B = C + D s,
+        rings:  A = K_b K_r / (m_b s^2 + K_b + K_r),   B = K_b (K_r + m_b s^2) / (m_b s^2 + K_b + K_r),
+
+    and ``DB = A / (M s^2 + B)``, ``MRB = (m_B s^2 + B) / (M s^2 + B)``, ``Z_B / Z_H =
+    -m_T s^2 / (M s^2 + B)`` (module docstring). The pole and zero pairs named below are the
+    lowest-frequency pair of each (the body on its tyres); a ring adds its belt modes above.
+
     Attributes
     ----------
     dof : {"heave", "pitch", "roll"}
     base_inertia : float, kg or kg m^2
-        Mass (heave) or inertia (pitch, roll) m_B of the hexapod bottom plate.
+        Mass (heave) or inertia (pitch, roll) m_B of the hexapod bottom plate (rings: without
+        the belts).
     top_inertia : float, kg or kg m^2
         Mass or inertia m_T of the top plate.
     stiffness : float, N/m or N m/rad
-        Generalised tyre stiffness C (rolling).
+        Generalised tyre stiffness C (rolling; rings: the sidewalls).
     damping : float, N s/m or N m s/rad
-        Generalised tyre damping D.
+        Generalised tyre damping D (rings: the sidewalls).
+    belt_inertia : float, kg or kg m^2
+        Generalised belt mass or inertia m_b of the rings (0: solid tyres).
+    residual_stiffness, residual_damping : float
+        Generalised residual spring C_r and damper D_r between belt and floor (rings only).
     """
 
     dof: str
@@ -73,6 +91,9 @@ class DofPlant:
     top_inertia: float
     stiffness: float
     damping: float
+    belt_inertia: float = 0.0
+    residual_stiffness: float = 0.0
+    residual_damping: float = 0.0
 
     def __post_init__(self) -> None:
         if self.dof not in DOFS:
@@ -81,8 +102,18 @@ class DofPlant:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0.0):
                 raise ParameterError(f"{self.dof} plant: {name} = {v!r} must be a positive number")
-        if not (math.isfinite(self.damping) and self.damping >= 0.0):
-            raise ParameterError(f"{self.dof} plant: damping = {self.damping!r} must be >= 0")
+        for name in ("damping", "belt_inertia", "residual_damping"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0.0):
+                raise ParameterError(f"{self.dof} plant: {name} = {v!r} must be >= 0")
+        if self.belt_inertia > 0.0 and not (math.isfinite(self.residual_stiffness) and self.residual_stiffness > 0.0):
+            raise ParameterError(f"{self.dof} plant: a belt needs residual_stiffness > 0, "
+                                 f"not {self.residual_stiffness!r}")
+
+    @property
+    def has_belt(self) -> bool:
+        """True for rigid rings."""
+        return self.belt_inertia > 0.0
 
     @property
     def total_inertia(self) -> float:
@@ -90,64 +121,106 @@ class DofPlant:
         return self.base_inertia + self.top_inertia
 
     @property
+    def static_stiffness(self) -> float:
+        """Static generalised tyre stiffness (rings: sidewalls and residual spring in series)."""
+        if not self.has_belt:
+            return self.stiffness
+        return 1.0 / (1.0 / self.stiffness + 1.0 / self.residual_stiffness)
+
+    # --- polynomials (highest power first) -------------------------------------------------
+
+    def _polys(self):
+        """Numerators of DB, MRB, Z_B / Z_H and their common denominator (module docstring,
+        multiplied through by the belt's ``m_b s^2 + K_b + K_r``), computed once."""
+        return self._poly_cache
+
+    @functools.cached_property
+    def _poly_cache(self):
+        m, mb, mt = self.total_inertia, self.base_inertia, self.top_inertia
+        kb = np.array([self.damping, self.stiffness])
+        if not self.has_belt:
+            den = np.polyadd([m, 0.0, 0.0], kb)
+            return kb, np.polyadd([mb, 0.0, 0.0], kb), np.array([-mt, 0.0, 0.0]), den
+        kr = np.array([self.residual_damping, self.residual_stiffness])
+        belt = np.polyadd(np.polyadd([self.belt_inertia, 0.0, 0.0], kb), kr)
+        b_num = np.polymul(kb, np.polyadd(kr, [self.belt_inertia, 0.0, 0.0]))
+        den = np.polyadd(np.polymul([m, 0.0, 0.0], belt), b_num)
+        mrb = np.polyadd(np.polymul([mb, 0.0, 0.0], belt), b_num)
+        return np.polymul(kb, kr), mrb, np.polymul([-mt, 0.0, 0.0], belt), den
+
+    @staticmethod
+    def _low_pair(poly) -> tuple[float, float]:
+        """Natural frequency (rad/s) and damping ratio of the two lowest-frequency roots."""
+        r = np.roots(poly)
+        r = r[np.argsort(np.abs(r))][:2]
+        a0, a1 = float(np.real(r[0] * r[1])), float(-np.real(r[0] + r[1]))
+        w = math.sqrt(max(a0, 0.0))
+        return w, (a1 / (2.0 * w) if w > 0.0 else math.inf)
+
+    @property
     def pole_radps(self) -> float:
-        """Natural frequency sqrt(C / M) of the MRB pole (= the DB resonance), rad/s."""
-        return math.sqrt(self.stiffness / self.total_inertia)
+        """Natural frequency of the MRB pole (= the DB resonance), rad/s: sqrt(C / M) for solid
+        tyres."""
+        return self._low_pair(self._polys()[3])[0]
 
     @property
     def pole_damping(self) -> float:
-        """Damping ratio D / (2 sqrt(C M)) of the pole pair."""
-        return self.damping / (2.0 * math.sqrt(self.stiffness * self.total_inertia))
+        """Damping ratio of the pole pair: D / (2 sqrt(C M)) for solid tyres."""
+        return self._low_pair(self._polys()[3])[1]
 
     @property
     def zero_radps(self) -> float:
-        """Natural frequency sqrt(C / m_B) of the MRB zero pair, rad/s."""
-        return math.sqrt(self.stiffness / self.base_inertia)
+        """Natural frequency of the MRB zero pair, rad/s: sqrt(C / m_B) for solid tyres."""
+        return self._low_pair(self._polys()[1])[0]
 
     @property
     def zero_damping(self) -> float:
-        """Damping ratio D / (2 sqrt(C m_B)) of the MRB zero pair."""
-        return self.damping / (2.0 * math.sqrt(self.stiffness * self.base_inertia))
+        """Damping ratio of the MRB zero pair: D / (2 sqrt(C m_B)) for solid tyres."""
+        return self._low_pair(self._polys()[1])[1]
 
     def deviated(self, frequency_factor: float = 1.0, damping_factor: float = 1.0) -> DofPlant:
-        """The plant with its natural frequencies times ``frequency_factor`` (stiffness times its
+        """The plant with its natural frequencies times ``frequency_factor`` (stiffnesses times its
         square) and its damping ratios times ``damping_factor`` (tyre wear, robustness maps)."""
         if not (frequency_factor > 0.0 and damping_factor >= 0.0):
             raise ParameterError("frequency_factor must be > 0 and damping_factor >= 0")
-        return replace(self, stiffness=self.stiffness * frequency_factor**2,
-                       damping=self.damping * frequency_factor * damping_factor)
+        f2, fd = frequency_factor**2, frequency_factor * damping_factor
+        return replace(self, stiffness=self.stiffness * f2, damping=self.damping * fd,
+                       residual_stiffness=self.residual_stiffness * f2, residual_damping=self.residual_damping * fd)
 
     # --- transfer functions (python-control) ---------------------------------------------
 
-    def _den(self) -> list[float]:
-        return [self.total_inertia, self.damping, self.stiffness]
-
     def db(self) -> control.TransferFunction:
         """Disturbance behaviour Z_T / H (hexapod locked), dimensionless."""
-        return control.tf([self.damping, self.stiffness], self._den())
+        db, _, _, den = self._polys()
+        return control.tf(db, den)
 
     def mrb(self) -> control.TransferFunction:
         """Manipulation reaction behaviour Z_T / Z_H (floor still), dimensionless."""
-        return control.tf([self.base_inertia, self.damping, self.stiffness], self._den())
+        _, mrb, _, den = self._polys()
+        return control.tf(mrb, den)
 
     def mrb_base(self) -> control.TransferFunction:
-        """Bottom-plate reaction Z_B / Z_H = -m_T s^2 / (M s^2 + D s + C) (floor still)."""
-        return control.tf([-self.top_inertia, 0.0, 0.0], self._den())
+        """Bottom-plate reaction Z_B / Z_H = -m_T s^2 / (M s^2 + B) (floor still)."""
+        _, _, base, den = self._polys()
+        return control.tf(base, den)
 
     # --- frequency responses (numpy, for sweeps) -----------------------------------------
 
+    def _response(self, k: int, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        polys = self._polys()
+        return np.polyval(polys[k], s) / np.polyval(polys[3], s)
+
     def db_response(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """DB(s) at complex frequencies ``s`` (rad/s)."""
-        return (self.damping * s + self.stiffness) / (self.total_inertia * s * s + self.damping * s + self.stiffness)
+        return self._response(0, s)
 
     def mrb_response(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """MRB(s) at complex frequencies ``s`` (rad/s)."""
-        den = self.total_inertia * s * s + self.damping * s + self.stiffness
-        return (self.base_inertia * s * s + self.damping * s + self.stiffness) / den
+        return self._response(1, s)
 
     def mrb_base_response(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """Z_B / Z_H at complex frequencies ``s`` (rad/s)."""
-        return -self.top_inertia * s * s / (self.total_inertia * s * s + self.damping * s + self.stiffness)
+        return self._response(2, s)
 
 
 @dataclass(frozen=True)
@@ -174,11 +247,18 @@ class HexapodPlant:
         h = design.hexapod
         t = support_map(vp.wheel_positions_m)
         ttt = np.diag(t.T @ t)
-        k, d = vp.rolling_stiffness_npm, vp.damping_nspm
         m_t = h.top_plate_mass_kg
         tops = {"heave": m_t, "pitch": h.top_plate_inertia_pitch_kgm2, "roll": h.top_plate_inertia_roll_kgm2}
-        totals = {"heave": vp.mass_kg, "pitch": vp.inertia_pitch_kgm2, "roll": vp.inertia_roll_kgm2}
-        plants = {dof: DofPlant(dof, totals[dof] - tops[dof], tops[dof], k * ttt[j], d * ttt[j])
+        jy, jx = vp.body_inertias_kgm2
+        totals = {"heave": vp.body_mass_kg, "pitch": jy, "roll": jx}
+        r = vp.ring
+        if r is None:
+            tyre = {"stiffness": vp.rolling_stiffness_npm, "damping": vp.damping_nspm}
+        else:  # the rings per wheel unit, linearised at the static load
+            tyre = {"stiffness": r.sidewall_stiffness_npm, "damping": r.sidewall_damping_nspm,
+                    "belt_inertia": r.mass_kg, "residual_stiffness": r.residual_stiffness_npm(vp.static_load_n),
+                    "residual_damping": r.residual_damping_nspm}
+        plants = {dof: DofPlant(dof, totals[dof] - tops[dof], tops[dof], **{k: v * ttt[j] for k, v in tyre.items()})
                   for j, dof in enumerate(DOFS)}
         return cls(vertical=vp, **plants)
 

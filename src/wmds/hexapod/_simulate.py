@@ -22,7 +22,7 @@ from wmds._model import ModelState, one_sample, run_times, step_time
 from wmds._signals import Signals
 from wmds.design import Design
 from wmds.hexapod._actuator import ActuatorBank, ActuatorParams
-from wmds.hexapod._control import ControlSettings, LeadCompensator, design_control
+from wmds.hexapod._control import ControlSettings, LeadCompensator, design_control, resolve_tire
 from wmds.hexapod._kinematics import Hexapod
 from wmds.hexapod._plant import DOFS
 from wmds.hexapod._sim_kernels import HOUT, HPAR, HSTATE, MAX_DELAY_STEPS, MODES, N_CTRL, hexapod_vertical_run
@@ -75,15 +75,19 @@ class HexapodVerticalResult(Signals):
 
 def _controller_ss(ctrl: LeadCompensator, dof: str, dt: float):
     """Discrete (Tustin) state space of ``-G_C W / s^n`` (n = 2 heave: acceleration -> position;
-    n = 1 pitch and roll: rate -> angle), padded to ``N_CTRL`` states."""
+    n = 1 pitch and roll: rate -> angle), padded to ``N_CTRL`` states; the integrations cancel
+    against the zeros at the origin of ``G_C`` and ``W`` (exactly, before discretising)."""
     w, z = ctrl.pole_radps, ctrl.pole_damping
-    den = [1.0, 2.0 * z * w, w * w]
-    # -G_C / s^2 = -K / (s^2 + ...); -G_C / s = -K s / (s^2 + ...)
-    num = [-ctrl.gain] if dof == "heave" else [-ctrl.gain, 0.0]
+    num = -np.asarray(ctrl.numerator, float)  # -K s (s + w_z)
+    den = np.array([1.0, 2.0 * z * w, w * w])
     if ctrl.washout_radps > 0.0:
         ww, zw = ctrl.washout_radps, ctrl.washout_damping
         num = np.polymul(num, [1.0, 0.0, 0.0])
         den = np.polymul(den, [1.0, 2.0 * zw * ww, ww * ww])
+    n = 2 if dof == "heave" else 1  # the integrations into the set pose, cancelled against the zeros at 0
+    while n > 0 and num[-1] == 0.0:
+        num, n = num[:-1], n - 1
+    den = np.polymul(den, [1.0] + [0.0] * n)
     a, b, c, d = scipy.signal.tf2ss(num, den)
     ad, bd, cd, dd, _ = scipy.signal.cont2discrete((a, b, c, d), dt, method="bilinear")
     k = ad.shape[0]
@@ -139,14 +143,15 @@ class HexapodVerticalModel:
     @classmethod
     def from_design(cls, design: Design, *, control: str = "clc-ideal", linear: bool = False,
                     dead_time_s: float | None = None, input_rate_hz: float | None = None, limits: bool = True,
-                    settings: ControlSettings | None = None, tire: str = "solid") -> HexapodVerticalModel:
+                    settings: ControlSettings | None = None, tire: str = "design") -> HexapodVerticalModel:
         """The design's platform, hexapod and actuators with ``control`` ("none", "clc-ideal",
         "clc-robust", "olc"); CLC designed by :func:`wmds.hexapod.design_control` for the dead time
         of the model. ``linear``: the tangent tyre without contact loss. ``tire``: a tyre of
-        :meth:`wmds.vertical.VerticalParams.from_design`; CLC needs one the control design handles
-        (``CONTROL_TIRES``)."""
+        :meth:`wmds.vertical.VerticalParams.from_design` ("design": the design's own; solid laws and
+        rigid rings alike, ``CONTROL_TIRES``)."""
         if control not in CONTROLS:
             raise ParameterError(f"control {control!r}: use one of {', '.join(CONTROLS)}")
+        tire = resolve_tire(design, tire)
         vp = VerticalParams.from_design(design, tire)
         vp = vp.linearised() if linear else vp
         h = design.hexapod

@@ -1,6 +1,6 @@
 """Figures and the self-contained HTML report; ``run_main_job`` is what ``wmds run`` does."""
 
-from wmds.report._figures import acceptable_roughness_vs_scale
+from wmds.report._figures import acceptable_roughness_vs_scale, tyre_comparison_figure
 from wmds.report._figures_scaling import scaling_figure, write_scaling_figure
 from wmds.report._html import Figure, Section, Table, figure_from_matplotlib, render_html, write_report
 from wmds.report._main_job import ASPHALT_DEPTH_GAUGE_M, run_main_job
@@ -13,6 +13,8 @@ from wmds.report._summary import (
     MainJobLatency,
     MainJobPerception,
     MainJobSummary,
+    MainJobTyre,
+    MainJobTyres,
     MainJobVertical,
 )
 
@@ -28,6 +30,8 @@ __all__ = [
     "MainJobLatency",
     "MainJobPerception",
     "MainJobSummary",
+    "MainJobTyre",
+    "MainJobTyres",
     "MainJobVertical",
     # the HTML report
     "Figure",
@@ -38,6 +42,7 @@ __all__ = [
     "write_report",
     # study figures drawn for the CLI
     "acceptable_roughness_vs_scale",
+    "tyre_comparison_figure",
     "scaling_figure",
     "write_scaling_figure",
 ]

@@ -348,3 +348,46 @@ def hexapod_requirements(req):
                  fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def tyre_comparison_figure(cmp):
+    """Solid against pneumatic tyres: the acceptable roughness against the scaling factor per tyre
+    and exceedance (filled markers: with control at the reference scale), and the weighted PSDs of
+    the head's vertical acceleration on the reference floor. ``cmp``: a
+    :class:`wmds.studies.TyreComparison`."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.4))
+    styles = ("-", "--", ":", "-.")
+    for i, tyre in enumerate(cmp.tyres):
+        for k, e in enumerate(cmp.exceedances):
+            sel = sorted((r for r in cmp.floors if r.tyre == tyre and r.control == "none" and r.exceedance == e),
+                         key=lambda r: r.scale)
+            if sel:
+                ax1.semilogy([r.scale for r in sel], [r.roughness_coefficient_m3 * 1e6 for r in sel],
+                             "o" + styles[k % len(styles)], color=f"C{i}", label=f"{tyre}, exceedance {e:.0%}")
+        for j, c in enumerate(sorted({r.control for r in cmp.floors if r.control != "none"})):
+            sel = [r for r in cmp.floors if r.tyre == tyre and r.control == c and r.exceedance == cmp.exceedances[0]]
+            if sel:
+                ax1.semilogy([r.scale for r in sel], [r.roughness_coefficient_m3 * 1e6 for r in sel],
+                             "s^v"[j % 3], color=f"C{i}", ms=8, ls="none", mfc="none" if j else f"C{i}",
+                             label=f"{tyre}, {c}, exceedance {cmp.exceedances[0]:.0%}")
+    xs = sorted({r.scale for r in cmp.floors})
+    ax1.set_xlim(xs[0] - 0.1, xs[-1] + 0.1)
+    ax1.set_xlabel("motion scaling factor s")
+    ax1.set_ylabel("acceptable roughness coefficient, cm³")
+    ax1.set_title(f"{cmp.design}: acceptable floor per tyre")
+    ax1.grid(True, which="both", alpha=0.3)
+    ax1.legend(fontsize=7)
+    for i, tyre in enumerate(cmp.tyres):
+        p = cmp.psd.get(tyre)
+        if p is None:
+            continue
+        keep = (p.f_hz >= 0.5) & (p.f_hz <= 80.0)
+        ax2.loglog(p.f_hz[keep], p.z_m2ps4_per_hz[keep], color=f"C{i}", lw=1.0, label=f"{tyre}: z at the head (Wk)")
+    ax2.set_xlabel("frequency, Hz")
+    ax2.set_ylabel("weighted PSD, (m/s²)²/Hz")
+    ax2.set_title(f"on the reference floor ({cmp.reference_roughness_coefficient_m3 * 1e6:.3g} cm³, "
+                  f"s = {cmp.reference_scale:g})")
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    return fig

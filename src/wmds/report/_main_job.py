@@ -25,6 +25,8 @@ from wmds.report._summary import (
     MainJobLatency,
     MainJobPerception,
     MainJobSummary,
+    MainJobTyre,
+    MainJobTyres,
     MainJobVertical,
 )
 from wmds.scenario import scenario_stats, urban_parcours
@@ -32,6 +34,7 @@ from wmds.studies import (
     ASPHALT_DEPTH_GAUGE_M,
     DEFAULT_FLOOR_ROUGHNESS_M3,
     SESSION_H_DEFAULT,
+    COMPARISON_TYRES,
     AcceptableSurfaceParams,
     acceptable_surface,
     floor_excitation,
@@ -39,6 +42,7 @@ from wmds.studies import (
     hexapod_requirements,
     horizontal_run,
     running_total_vibration,
+    tyre_comparison,
     vertical_params,
     vertical_response,
 )
@@ -467,7 +471,8 @@ def _hexapod_section_from(ctrl, rob, without, acc, req) -> tuple[Section, MainJo
         paragraphs=[
             "The hexapod between the tyre-sprung platform and the cockpit cancels the floor's vibration. "
             "Closed-loop control (CLC): the IMU on the top plate measures its motion, the lead compensator "
-            "G_C (zero pair at the origin, pole pair at the MRB zero) commands the hexapod, whose actuators "
+            "G_C (zero pair at the origin, on pneumatic tyres its second zero off it; pole pair at the MRB zero) "
+            "commands the hexapod, whose actuators "
             "G_act follow after the dead time G_DT; the open loop is G_0 = G_C G_act G_DT MRB and the "
             "controlled disturbance response DB / (1 + G_0). Open-loop compensation (OLC) commands the "
             "negative measured bottom-plate motion. Λ is the weighted r.m.s. acceleration of the top plate "
@@ -667,6 +672,86 @@ def _perception_section(design: Design) -> tuple[Section, MainJobPerception]:
     return sec, data
 
 
+#: Floor seeds of the report's tyre comparison [chosen]: one, to keep `wmds run` quick.
+TYRE_SEEDS = 1
+
+
+def _tyre_section(design: Design, motion, run, seed: int) -> tuple[Section, MainJobTyres]:
+    """Solid against pneumatic tyres on the report's drive and scale."""
+    cmp = tyre_comparison(design, tyres=COMPARISON_TYRES, scales=(HORIZONTAL_SCALE,), exceedances=REPORT_EXCEEDANCES,
+                          reference_scale=HORIZONTAL_SCALE, controls=(REPORT_CONTROL,), seeds=TYRE_SEEDS,
+                          floor_seed0=seed, motion=motion, horizontal=run, params=_acceptable_params())
+    e0 = cmp.exceedances[0]
+    floors = {(r.tyre, r.control, r.exceedance): r for r in cmp.floors}
+    vib = {v.tyre: v for v in cmp.vibration}
+    ctl = {(c.tyre, c.control): c for c in cmp.control}
+    floor_rows = []
+    for e in cmp.exceedances:
+        row = [f"{e:.0%}"]
+        for t in cmp.tyres:
+            row += [f"{floors[t, 'none', e].roughness_coefficient_m3 * 1e6:.3g}",
+                    f"{floors[t, REPORT_CONTROL, e].roughness_coefficient_m3 * 1e6:.3g}"]
+        row.append(f"{floors[cmp.tyres[1], 'none', e].ratio_to_reference:.3g}")
+        floor_rows.append(row)
+    vib_rows = [[v.tyre, f"{v.heave_frequency_hz:.2f}", f"{v.heave_damping:.3f}", f"{v.weighted_rms_z_mps2 * 1e3:.3g}",
+                 f"{v.psd_peak_z_hz:.1f}", f"{v.weber_ratio_max:.3g}", f"{v.tilt_deg_max:.3g}",
+                 f"{v.static_weber_ratio_max:.3g}"] for v in cmp.vibration]
+    ctl_rows = [[c.tyre, c.control, f"{c.attenuation_heave_db:+.1f}", f"{c.attenuation_pitch_db:+.1f}",
+                 f"{c.attenuation_roll_db:+.1f}", f"{c.phase_margin_min_deg:.0f}", "yes" if c.stable else "NO",
+                 f"{c.second_zero_heave_hz:.2f}", f"{c.pole_damping_heave:.3f}"] for c in cmp.control]
+    findings = cmp.findings()
+    t0, t1 = cmp.tyres
+    with0, with1 = floors[t0, REPORT_CONTROL, e0], floors[t1, REPORT_CONTROL, e0]
+    verdict = (f"{findings[0]} With {REPORT_CONTROL} the {t1} tyre's acceptable floor is "
+               f"{with1.roughness_coefficient_m3 * 1e6:.3g} cm^3, the {t0} tyre's {with0.roughness_coefficient_m3 * 1e6:.3g} "
+               f"cm^3 (exceedance {e0:.0%}); the {t1} tyre tilts the body {vib[t1].tilt_deg_max:.3g} deg under "
+               f"sustained acceleration against {vib[t0].tilt_deg_max:.3g} deg on {t0} tyres.")
+    head = ["allowed time above threshold"] + [f"{t} {c}, cm^3" for t in cmp.tyres for c in ("locked", REPORT_CONTROL)]
+    sec = Section(
+        f"Tyres: {t0} against {t1}",
+        verdict=verdict,
+        paragraphs=[
+            f"The comparison of the vertical-dynamics thesis: the {t0} tyre's law against the 205/60R15 91V "
+            "pneumatic tyre at 2.2 bar as rigid rings (belt on sidewall spring-dampers, a residual spring "
+            "between belt and floor, the effective road of tandem elliptical cams, loss of contact). Both run "
+            f"on the same drive and floor ({TYRE_SEEDS} floor seed, s = {cmp.reference_scale:g}); the "
+            f"reference floor is the {t0} tyre's acceptable floor ({cmp.reference_roughness_coefficient_m3 * 1e6:.3g} "
+            "cm^3), on which the wheel-load variations (Weber ratio of the drive force), the static tilt and the "
+            "weighted PSDs are compared. The pneumatic tyre's controller moves its second zero off the origin "
+            "(the best of a few positions around the MRB pole) and its robust design raises the pole damping "
+            "further (docs/hexapod.md). The sweep over scaling factors is "
+            "<code>wmds vertical compare-tyres</code> (docs/tyre.md).",
+            *findings[1:],
+        ],
+        tables=[
+            Table(f"Acceptable floor per tyre (s = {cmp.reference_scale:g}), hexapod locked and with {REPORT_CONTROL}",
+                  head + [f"{t1} / {t0} locked"], floor_rows),
+            Table("On the reference floor", ["tyre", "heave, Hz", "heave damping", "Wk r.m.s. z, mm/s²",
+                                            "PSD peak, Hz", "Weber ratio (wheel loads)", "static tilt max, deg",
+                                            "Weber ratio (tilt)"], vib_rows),
+            Table("CLC per tyre and design", ["tyre", "design", "Λ heave, dB", "Λ pitch, dB", "Λ roll, dB",
+                                              "phase margin min, deg", "stable", "second zero (heave), Hz",
+                                              "pole damping (heave)"], ctl_rows),
+        ],
+        figures=[figure_from_matplotlib(figures.tyre_comparison_figure(cmp),
+                                        "Acceptable roughness per tyre (squares: with control); weighted PSD of the "
+                                        "head's vertical acceleration on the reference floor")],
+    )
+    data = MainJobTyres(
+        scale=cmp.reference_scale, control=REPORT_CONTROL,
+        reference_roughness_coefficient_m3=cmp.reference_roughness_coefficient_m3,
+        roughness_ratio=floors[t1, "none", e0].ratio_to_reference,
+        tyres=tuple(MainJobTyre(
+            tyre=t, acceptable_roughness_m3=floors[t, "none", e0].roughness_coefficient_m3,
+            acceptable_roughness_with_control_m3=floors[t, REPORT_CONTROL, e0].roughness_coefficient_m3,
+            heave_frequency_hz=vib[t].heave_frequency_hz, weber_ratio_max=vib[t].weber_ratio_max,
+            tilt_deg_max=vib[t].tilt_deg_max, weighted_rms_z_mps2=vib[t].weighted_rms_z_mps2,
+            clc_ideal_heave_attenuation_db=ctl[t, "clc-ideal"].attenuation_heave_db,
+            clc_robust_heave_attenuation_db=ctl[t, "clc-robust"].attenuation_heave_db) for t in cmp.tyres),
+    )
+    return sec, data
+
+
 def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progress: bool = True) -> MainJobSummary:
     """Run the main job and write ``report.html`` and ``summary.json`` into ``out_dir``.
 
@@ -689,7 +774,8 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
     design = load_design(design_name)
-    steps = ["floor", "relation", "horizontal", "vertical", "hexapod", "energy", "latency", "perception", "report"]
+    steps = ["floor", "relation", "horizontal", "vertical", "hexapod", "tyres", "energy", "latency", "perception",
+             "report"]
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
                   disable=not progress, transient=True) as bar:
         task = bar.add_task("wmds run: floor", total=len(steps))
@@ -703,6 +789,8 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         ver_sec, ver_data = _vertical_section(design, motion, run, seed)
         bar.update(task, advance=1, description="wmds run: hexapod control and the floor with control")
         hex_sec, hex_data = _hexapod_section(design, motion, run, seed, ver_data.acceptable)
+        bar.update(task, advance=1, description="wmds run: solid against pneumatic tyres")
+        tyre_sec, tyre_data = _tyre_section(design, motion, run, seed)
         bar.update(task, advance=1, description="wmds run: power and energy")
         en_sec, en_data = _energy_section(design, run)
         bar.update(task, advance=1, description="wmds run: motion-cue latency")
@@ -710,7 +798,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         bar.update(task, advance=1, description="wmds run: perception")
         perc_sec, perc_data = _perception_section(design)
         bar.update(task, advance=1, description="wmds run: report")
-        sections = [_design_section(design), floor_sec, hor_sec, ver_sec, hex_sec, en_sec, lat_sec, perc_sec]
+        sections = [_design_section(design), floor_sec, hor_sec, ver_sec, hex_sec, tyre_sec, en_sec, lat_sec, perc_sec]
         write_report(out_dir / "report.html", f"wmds report: {design.name}", sections,
                      {"wmds": __version__, "design": design.name, "floor seed": str(seed)})
         summary = MainJobSummary(
@@ -722,6 +810,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
             horizontal=hor_data,
             vertical=ver_data,
             hexapod=hex_data,
+            tyres=tyre_data,
             energy=en_data,
             latency=lat_data,
             perception=perc_data,

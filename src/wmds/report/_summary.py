@@ -373,6 +373,63 @@ class MainJobPerception(Result):
 
 
 @dataclass(frozen=True)
+class MainJobTyre(Result):
+    """One tyre of the report's tyre comparison.
+
+    Attributes
+    ----------
+    tyre : str
+    acceptable_roughness_m3 : float, m^3
+        Acceptable roughness (exceedance 0, the hexapod locked).
+    acceptable_roughness_with_control_m3 : float or None, m^3
+        With the report's CLC (``MainJobTyres.control``).
+    heave_frequency_hz : float, Hz
+    weber_ratio_max : float
+        Wheel-load variations on the reference floor as the Weber ratio of the drive force.
+    tilt_deg_max : float, deg
+        Static tilt from tyre deflection under sustained horizontal acceleration.
+    weighted_rms_z_mps2 : float, m/s^2
+        Wk-weighted r.m.s. of the head's vertical acceleration on the reference floor.
+    clc_ideal_heave_attenuation_db, clc_robust_heave_attenuation_db : float, dB
+        20 log10 Lambda of the heave CLC, ideal and robust design.
+    """
+
+    tyre: str
+    acceptable_roughness_m3: float
+    acceptable_roughness_with_control_m3: float | None
+    heave_frequency_hz: float
+    weber_ratio_max: float
+    tilt_deg_max: float
+    weighted_rms_z_mps2: float
+    clc_ideal_heave_attenuation_db: float
+    clc_robust_heave_attenuation_db: float
+
+
+@dataclass(frozen=True)
+class MainJobTyres(Result):
+    """Solid against pneumatic tyres (:func:`wmds.studies.tyre_comparison`, one floor seed, the
+    report's drive and scale).
+
+    Attributes
+    ----------
+    scale : float
+    control : str
+        Controller of the floors with control.
+    reference_roughness_coefficient_m3 : float, m^3
+        The reference floor: the first tyre's acceptable floor (exceedance 0).
+    roughness_ratio : float
+        The second tyre's acceptable roughness over the first's (exceedance 0, no control).
+    tyres : tuple of MainJobTyre
+    """
+
+    scale: float
+    control: str
+    reference_roughness_coefficient_m3: float
+    roughness_ratio: float
+    tyres: tuple[MainJobTyre, ...]
+
+
+@dataclass(frozen=True)
 class MainJobSummary(Result):
     """Result of :func:`wmds.report.run_main_job`; ``to_dict()`` is ``summary.json``.
 
@@ -386,6 +443,7 @@ class MainJobSummary(Result):
     horizontal : MainJobHorizontal
     vertical : MainJobVertical
     hexapod : MainJobHexapod
+    tyres : MainJobTyres
     energy : MainJobEnergy
     latency : MainJobLatency
     perception : MainJobPerception
@@ -400,6 +458,7 @@ class MainJobSummary(Result):
     horizontal: MainJobHorizontal
     vertical: MainJobVertical
     hexapod: MainJobHexapod
+    tyres: MainJobTyres
     energy: MainJobEnergy
     latency: MainJobLatency
     perception: MainJobPerception

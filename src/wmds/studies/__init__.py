@@ -46,6 +46,16 @@ from wmds.studies._requirements import (
     RequirementRow,
     hexapod_requirements,
 )
+from wmds.studies._tyres import (
+    COMPARISON_CONTROLS,
+    COMPARISON_TYRES,
+    TyreComparison,
+    TyreControl,
+    TyreFloorRow,
+    TyrePsd,
+    TyreVibration,
+    tyre_comparison,
+)
 from wmds.studies._horizontal import HorizontalRun, HorizontalSummary, horizontal_run
 from wmds.studies._scaling import (
     COMMAND_QUANTITIES,
@@ -111,6 +121,15 @@ __all__ = [
     "disturbances_on_floor",
     "indirect_disturbances",
     "static_disturbances",
+    # solid against pneumatic tyres
+    "COMPARISON_CONTROLS",
+    "COMPARISON_TYRES",
+    "TyreComparison",
+    "TyreControl",
+    "TyreFloorRow",
+    "TyrePsd",
+    "TyreVibration",
+    "tyre_comparison",
     # energy
     "SESSION_H_DEFAULT",
     "EnergyCriterion",

@@ -44,7 +44,7 @@ from wmds._geometry import plane_through
 from wmds._io import atomic_write_text, json_default
 from wmds._results import Result, json_field
 from wmds.design import G, Design
-from wmds.hexapod import CONTROL_TIRES, CONTROLS, HexapodVerticalModel
+from wmds.hexapod import CONTROLS, HexapodVerticalModel
 from wmds.perception import direction_deviation, evaluate_vibration, weber_ratio
 from wmds.platform import WheelDrive, quasi_static_wheel_loads
 from wmds.surface import DEFAULT_PATH_SPACING_M, PathNodes, SurfaceField, iso8608_class, path_track_nodes
@@ -160,16 +160,12 @@ def check_tyre(tyre: str) -> str:
     raise ParameterError(f"tyre {tyre!r}: use one of {', '.join(TYRES)} or the path of an MF-Swift .tir file")
 
 
-def hexapod_tyre(design: Design, tyre: str, control: str = "none") -> str:
+def hexapod_tyre(design: Design, tyre: str) -> str:
     """The tyre of :class:`wmds.hexapod.HexapodVerticalModel` for a study's tyre choice ("design"
-    and "linear" name the design's own tyre); raises where closed-loop control cannot be designed
-    for it yet (pneumatic tyres)."""
+    and "linear" name the design's own tyre)."""
     check_tyre(tyre)
     if tyre in ("design", "linear"):
         tyre = "pneumatic" if design.wheel_unit.tyre.kind == "pneumatic" else "solid"
-    if control.startswith("clc") and tyre not in CONTROL_TIRES:
-        raise ParameterError(f"control {control!r} on the {tyre!r} tyre: the closed-loop controller is designed for "
-                             f"{', '.join(CONTROL_TIRES)} tyres only so far; use --control olc or none, or --tire solid")
     return tyre
 
 
@@ -988,16 +984,19 @@ def _usage(design: Design, res, factor: float = 1.0) -> HexapodUsage:
 
 
 def _seed_point(design: Design, vp: VerticalParams, motion, pose, seed: int, exceedances: Sequence[float],
-                params: AcceptableSurfaceParams, progress: Progress | None) -> SeedPoint:
-    """Acceptable roughness on floor ``seed`` for every exceedance."""
+                params: AcceptableSurfaceParams, progress: Progress | None,
+                exc: FloorExcitation | None = None) -> SeedPoint:
+    """Acceptable roughness on floor ``seed`` for every exceedance (``exc``: that floor along
+    ``pose``, already sampled)."""
     t0 = time.perf_counter()
-    exc = floor_excitation(design, motion.t_s, *pose, seed=seed, params=params, progress=progress)
+    if exc is None:
+        exc = floor_excitation(design, motion.t_s, *pose, seed=seed, params=params, progress=progress)
     threshold = design.perception.vibration_total_mps2
     linear = params.tyre == "linear"
     hexapod = None
     if params.control != "none":
         hexapod = HexapodVerticalModel.from_design(design, control=params.control, linear=linear,
-                                                   tire=hexapod_tyre(design, params.tyre, params.control))
+                                                   tire=hexapod_tyre(design, params.tyre))
     stats: dict[float, tuple[float, float]] = {}
     usage: dict[float, HexapodUsage] = {}
     base: dict[str, object] = {}
@@ -1105,7 +1104,6 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
     from wmds.scenario import urban_parcours
 
     p = params or AcceptableSurfaceParams()
-    hexapod_tyre(design, p.tyre, p.control)  # refuse an impossible tyre/control pair before any work
     vertical_params(design, p.tyre)  # and a tyre the design cannot have (no worn data, a bad file)
     exceedances = [_check_exceedance(float(e)) for e in np.atleast_1d(np.asarray(exceedance, dtype=float))]
     if not exceedances:
@@ -1200,6 +1198,41 @@ def disturbances_on_floor(design: Design, vp: VerticalParams, motion, pose, roug
     )
 
 
+def design_sha256(design: Design) -> str:
+    """A short digest of a design's whole content (a stored point is reused only for the same)."""
+    return hashlib.sha256(design.model_dump_json().encode()).hexdigest()[:16]
+
+
+def stored_point(folder: Path | None, name: str, key: dict[str, Any]) -> SeedPoint | None:
+    """The finished point ``folder/name`` if it was computed with the settings ``key`` (None
+    otherwise, or without a folder)."""
+    if folder is None or not (folder / name).exists():
+        return None
+    try:
+        saved = json.loads((folder / name).read_text())
+    except (OSError, ValueError):
+        return None  # a damaged point is computed again
+    return SeedPoint.from_dict(saved["point"]) if saved.get("settings") == key else None
+
+
+def store_point(folder: Path | None, name: str, key: dict[str, Any], point: SeedPoint) -> None:
+    """Write a finished point with its settings ``key`` atomically to ``folder/name``."""
+    if folder is not None:
+        atomic_write_text(folder / name, json.dumps({"settings": key, "point": point.to_dict()}, default=json_default))
+
+
+def points_folder(out_dir: str | Path | None) -> Path | None:
+    """``out_dir/points``, created (None without ``out_dir``); a clear error where it cannot be."""
+    if out_dir is None:
+        return None
+    folder = Path(out_dir) / "points"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputFileError(f"--out {out_dir}: cannot create the folder for the study's points ({exc.strerror})") from None
+    return folder
+
+
 def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0),
                             exceedances: Sequence[float] = (0.0, 0.1, 0.5), minutes: float = 60.0,
                             seeds: int = 3, scenario_seed: int = 0, floor_seed0: int = 1,
@@ -1215,7 +1248,6 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
     from wmds.scenario import urban_parcours
 
     p = params or AcceptableSurfaceParams()
-    hexapod_tyre(design, p.tyre, p.control)  # refuse an impossible tyre/control pair before any work
     vertical_params(design, p.tyre)
     es = [_check_exceedance(e) for e in exceedances]
     scs = [float(s) for s in scales]
@@ -1230,17 +1262,11 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
         raise ParameterError(f"seeds {seeds!r}: give 1 ... 1000 floor realisations")
     if len(set(round(s, 6) for s in scs)) != len(scs):
         raise ParameterError(f"scales {scs}: give each scaling factor once")
-    folder = None
-    if out_dir is not None:
-        folder = Path(out_dir) / "points"
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise InputFileError(f"--out {out_dir}: cannot create the folder for the grid's points ({exc.strerror})") from None
+    folder = points_folder(out_dir)
     # a finished point is reused only for the same design (its whole content), tyre, scenario,
     # exceedances and settings; the exact scale is part of each point's key. The key keeps the
     # spelling "tire" of the points stored before the field was renamed, so they stay reusable.
-    design_hash = hashlib.sha256(design.model_dump_json().encode()).hexdigest()[:16]
+    design_hash = design_sha256(design)
     settings = {"design": design.name, "design_sha256": design_hash, "tire": p.tyre, "minutes": minutes,
                 "scenario_seed": scenario_seed, "exceedances": es,
                 "params": repr(p).replace("AcceptableSurfaceParams(tyre=", "AcceptableSurfaceParams(tire=", 1)}
@@ -1255,15 +1281,13 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
         traj = None
         for j in range(seeds):
             seed = floor_seed0 + j
-            path = None if folder is None else folder / f"scale{s:.6g}_seed{seed}.json"
             key = {**settings, "scale": s, "seed": seed}
-            if path is not None and path.exists():
-                saved = json.loads(path.read_text())
-                if saved.get("settings") == key:
-                    points.append(SeedPoint.from_dict(saved["point"]))
-                    reused += 1
-                    done += 1
-                    continue
+            point = stored_point(folder, f"scale{s:.6g}_seed{seed}.json", key)
+            if point is not None:
+                points.append(point)
+                reused += 1
+                done += 1
+                continue
             if motion is None:
                 motion = urban_parcours(minutes, seed=scenario_seed)
             if traj is None:
@@ -1271,8 +1295,7 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
                     progress(f"s = {s:g}: horizontal chain", done / total)
                 traj = _trajectory(design, motion, s, p)[1]
             point = _seed_point(design, vp, motion, traj, seed, es, p, None)
-            if path is not None:
-                atomic_write_text(path, json.dumps({"settings": key, "point": point.to_dict()}, default=json_default))
+            store_point(folder, f"scale{s:.6g}_seed{seed}.json", key, point)
             points.append(point)
             done += 1
             if progress is not None:

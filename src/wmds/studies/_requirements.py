@@ -134,7 +134,7 @@ def hexapod_requirements(design: Design, roughnesses_m3: Sequence[float] = DEFAU
     _, pose = _trajectory(design, motion, scale, p)
     exc = floor_excitation(design, motion.t_s, *pose, seed=seed, params=p)
     model = HexapodVerticalModel.from_design(design, control=control, linear=p.tyre == "linear",
-                                             tire=hexapod_tyre(design, p.tyre, control))
+                                             tire=hexapod_tyre(design, p.tyre))
     relation = _relation(p.waviness)
     threshold = design.perception.vibration_total_mps2
     rows = []

@@ -82,8 +82,9 @@ the MF 6.1 cornering/camber stiffness factors and the pressure coefficients."""
 MF52_VERSION = 52.0
 """``MF_VERSION`` of an MF 5.2 array; any value above 60 selects the MF 6.1/6.2 equations."""
 _MF6_THRESHOLD = 60.0
-if PARAMETER_INDEX["INFLPRES"] != 149:  # pragma: no cover - guards the unpack lines of mf52_eval, _mf52_jit
-    raise RuntimeError("INFLPRES moved in PARAMETER_NAMES: update its index in mf52_eval and _mf52_jit")
+if PARAMETER_INDEX["INFLPRES"] != 149:  # pragma: no cover - guards the unpack lines of the MF 5.2 kernels
+    raise RuntimeError("INFLPRES moved in PARAMETER_NAMES: update its index in mf52_eval, _mf52_jit and "
+                       "_mf52_longitudinal_jit")
 
 EPS = 1e-6
 """Regulariser of denominators (MFeval's epsilon, Pacejka 2012 eq. 4.E6a): Bx = Kxk/(Cx·Dx + ε),
@@ -561,6 +562,134 @@ def relaxed_slip_run(u0, v0, vsx, vsy, vx, sigma_x, sigma_y, dt, kappa_max, tan_
 
 
 @njit(cache=True)
+def _mf52_longitudinal_jit(p, fz, kappa, vx):  # pragma: no cover - jitted
+    """Pure longitudinal Magic Formula (slip angle and inclination zero): ``(Fx, sigma_x, Re)``.
+
+    The three outputs of ``_mf52_jit(p, fz, kappa, 0.0, 0.0, vx)`` that the drum rig
+    (:func:`constant_torque_run`) uses, ``r[0]``, ``r[7]`` and ``r[9]``, with only the equations
+    they need: those of :func:`mf_eval`, line for line and in the same order of operations, so the
+    values are the same bit for bit. With alpha = gamma = 0 the combined-slip weighting is exactly
+    one (Gxa = Gxa0 / Gxa0, its two arguments being equal: alpha* = 0, gamma* = 0), so Fx = Fx0;
+    the camber factor of the friction, 1 - PDX3 gamma^2, is exactly one and left out. Evaluates
+    whichever version ``p`` holds, as ``_mf52_jit`` does (MF 5.2, or MF 6.1/6.2 at the array's
+    ``INFLPRES``).
+
+    Parameters
+    ----------
+    p : ndarray, float64
+        Parameter array, ``MagicFormula.as_array()`` (index map ``PARAMETER_INDEX``).
+    fz : float, N
+        Vertical load (negative is taken as zero).
+    kappa : float, -
+        Longitudinal slip.
+    vx : float, m/s
+        Longitudinal speed of the wheel centre (its sign matters; no division by it).
+
+    Returns
+    -------
+    fx : float, N
+        Longitudinal force (ISO-W, positive driving).
+    sigma_x : float, m
+        Longitudinal relaxation length.
+    re : float, m
+        Effective rolling radius.
+    """
+    # ---- parameters (index map: PARAMETER_NAMES; the subset the three outputs need) ----
+    FNOMIN = p[0]
+    UNLOADED_RADIUS = p[1]
+    LONGVL = p[2]
+    VERTICAL_STIFFNESS = p[3]
+    BREFF = p[4]
+    DREFF = p[5]
+    FREFF = p[6]
+    Q_RE0 = p[7]
+    Q_V1 = p[8]
+    LFZO = p[9]
+    LCX = p[10]
+    LMUX = p[11]
+    LEX = p[12]
+    LKX = p[13]
+    LHX = p[14]
+    LVX = p[15]
+    LSGKP = p[33]
+    PCX1 = p[35]
+    PDX1 = p[36]
+    PDX2 = p[37]
+    PEX1 = p[39]
+    PEX2 = p[40]
+    PEX3 = p[41]
+    PEX4 = p[42]
+    PKX1 = p[43]
+    PKX2 = p[44]
+    PKX3 = p[45]
+    PHX1 = p[46]
+    PHX2 = p[47]
+    PVX1 = p[48]
+    PVX2 = p[49]
+    PTX1 = p[142]
+    PTX2 = p[143]
+    PTX3 = p[144]
+    MF_VERSION = p[147]
+    NOMPRES = p[148]
+    INFLPRES = p[149]
+    PPX1 = p[150]
+    PPX2 = p[151]
+    PPX3 = p[152]
+    PPX4 = p[153]
+    PFZ1 = p[168]
+    LONGITUDINAL_STIFFNESS = p[169]
+    PCFX1 = p[171]
+    PCFX2 = p[172]
+    PCFX3 = p[173]
+    R0 = UNLOADED_RADIUS
+    mf6 = MF_VERSION > _MF6_THRESHOLD
+
+    # ---- basic quantities (as mf_eval) ----
+    Fz = np.maximum(fz, 0.0)
+    loaded = 1.0 * (Fz > 0.0)
+    sv = 1.0 - 2.0 * (vx < 0.0)  # sign of Vcx; standstill counts as forward
+    Fz0p = LFZO * FNOMIN
+    dfz = (Fz - Fz0p) / Fz0p
+    if mf6:
+        dpi = (INFLPRES - NOMPRES) / NOMPRES  # 4.E2b
+    else:
+        dpi = 0.0  # MF 5.2: no pressure terms (every pressure factor below is exactly 1)
+
+    # ---- pure longitudinal slip (4.E9-4.E18), gamma = 0; combined slip: Gxa = 1, Fx = Fx0 ----
+    Cx = PCX1 * LCX
+    mux = (PDX1 + PDX2 * dfz) * (1.0 + PPX3 * dpi + PPX4 * dpi * dpi) * LMUX * loaded
+    Dx = mux * Fz
+    Kxk = Fz * (PKX1 + PKX2 * dfz) * np.exp(PKX3 * dfz) * (1.0 + PPX1 * dpi + PPX2 * dpi * dpi) * LKX
+    Bx = Kxk / (Cx * Dx + EPS * (1.0 - 2.0 * (Dx < 0.0)))
+    SHx = (PHX1 + PHX2 * dfz) * LHX
+    SVx = Fz * (PVX1 + PVX2 * dfz) * LVX * LMUX
+    kx = kappa + SHx
+    Ex = np.minimum((PEX1 + PEX2 * dfz + PEX3 * dfz * dfz) * (1.0 - PEX4 * np.sign(kx)) * LEX, 1.0)
+    bk = Bx * kx
+    Fx = (Dx * np.sin(Cx * np.arctan(bk - Ex * (bk - np.arctan(bk)))) + SVx) * sv
+
+    # ---- effective rolling radius (MF-Tyre; omega from kappa if Q_V1 != 0; pressure: PFZ1) ----
+    fzn = Fz / FNOMIN
+    rdefl = ((FNOMIN / (VERTICAL_STIFFNESS * (1.0 + PFZ1 * dpi)))
+             * (DREFF * np.arctan(BREFF * fzn) + FREFF * fzn))
+    Re = R0 * Q_RE0 - rdefl
+    if Q_V1 != 0.0:
+        Re = 0.965 * R0 + 0.0 * Re
+        for _ in range(30):
+            omega = (1.0 + kappa) * vx / Re
+            Re = R0 * (Q_RE0 + Q_V1 * (omega * R0 / LONGVL) ** 2) - rdefl
+
+    # ---- longitudinal relaxation length ----
+    if mf6:
+        cxs = LONGITUDINAL_STIFFNESS * (1.0 + PCFX1 * dfz + PCFX2 * dfz * dfz) * (1.0 + PCFX3 * dpi)
+        sigmax = np.abs(Kxk / cxs)
+    else:
+        sigmax = (PTX1 + PTX2 * dfz) * np.exp(-PTX3 * dfz) * LSGKP * R0 * Fz / FNOMIN
+
+    return Fx, sigmax, Re
+
+
+@njit(cache=True)
 def constant_torque_run(p, fz, torque, speed, dt, inertia, omega0, u0, sigma_min, kappa_max,
                         fx_out, substeps=1):  # pragma: no cover - jitted
     """Wheel with inertia ``inertia`` driven by ``torque`` on a surface moving at ``speed`` > 0.
@@ -574,14 +703,12 @@ def constant_torque_run(p, fz, torque, speed, dt, inertia, omega0, u0, sigma_min
     omega = omega0
     u = u0
     h = dt / substeps
-    sx = max(_mf52_jit(p, fz[0], 0.0, 0.0, 0.0, speed)[7], sigma_min)
+    sx = max(_mf52_longitudinal_jit(p, fz[0], 0.0, speed)[1], sigma_min)
     for k in range(fz.shape[0]):
         acc = 0.0
         for _ in range(substeps):
-            r = _mf52_jit(p, fz[k], u / sx, 0.0, 0.0, speed)
-            fx = r[0]
-            re = r[9]
-            sx = max(r[7], sigma_min)
+            fx, sigma_x, re = _mf52_longitudinal_jit(p, fz[k], u / sx, speed)
+            sx = max(sigma_x, sigma_min)
             acc += fx
             omega += h * (torque - fx * re) / inertia
             u = _relax_one(u, speed - omega * re, speed, sx, h, kappa_max * sx)
