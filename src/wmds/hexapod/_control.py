@@ -80,8 +80,8 @@ class ControlSettings:
     ring_zero_factors : tuple of float
         Rigid rings: candidate positions of the controller's second zero, as factors on the MRB
         pole frequency (0: at the origin); the design keeps the one with the smallest Lambda
-        [chosen 0, 0.25 ... 2: the optimum is broad, between about 0.5 and 1.5, where Lambda
-        changes by under 0.5 dB between neighbours; docs/hexapod.md].
+        [chosen 0, 0.25 ... 2: around the optimum (0.5 ... 1) neighbouring candidates differ by at
+        most 0.5 dB in Lambda; docs/hexapod.md].
     band_hz : (float, float), Hz
         Band of the relative attenuation (0.5-80 Hz, the thesis).
     waviness : float
