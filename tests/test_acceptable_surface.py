@@ -310,7 +310,7 @@ SURFACE_KEYS = {"exceedance", "roughness_coefficient_m3", "roughness_coefficient
                 "roughness_coefficient_m3_per_seed", "depth_gauge_4m_m", "iso8608_class", "exceedance_share",
                 "design", "tire", "control", "scale", "minutes", "seeds", "threshold_mps2", "by_exceedance", "asphalt",
                 "horizontal", "weber_ratio_max", "tilt_deg_max", "direction_deviation_deg_max", "disturbances",
-                "elapsed_s"}
+                "transient_ok", "transient_max_horizontal_accel_mps2", "transient", "elapsed_s"}
 GRID_KEYS = {"design", "tire", "control", "waviness", "minutes", "seeds", "scales", "exceedances", "rows", "points_reused",
              "asphalt_roughness_coefficient_m3"}
 
@@ -349,11 +349,14 @@ def test_acceptable_surface_result_has_the_json_keys():
     # a seed point read back from its stored JSON form (what the grid resumes from) is the same point
     point = res.seeds[0]
     assert SeedPoint.from_dict(json.loads(json.dumps(point.to_dict()))) == point
-    # without the disturbances their four keys are left out, not null
+    assert out["transient_ok"] is res.transient.ok
+    assert out["transient_max_horizontal_accel_mps2"] == res.transient.max_horizontal_accel_mps2 > 0.0
+    # without the disturbances their keys are left out, not null
     bare = acceptable_surface(DESIGN, motion=straight_acceleration(2.0, 6.0), seeds=1, params=params,
                               disturbances=False).to_dict()
     assert set(bare) == SURFACE_KEYS - {"weber_ratio_max", "tilt_deg_max", "direction_deviation_deg_max",
-                                        "disturbances"}
+                                        "disturbances", "transient_ok", "transient_max_horizontal_accel_mps2",
+                                        "transient"}
 
 
 def test_grid_result_has_the_json_keys_and_resumes_from_stored_points(tmp_path):

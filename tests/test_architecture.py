@@ -42,9 +42,9 @@ ROOT = _package_root()
 
 # Top-level private modules that every package may import (small shared types and helpers: errors,
 # atomic I/O, named signals, typed results, validation, the stepped-model contract, geometry, and
-# the named layouts of kernel arrays). Any other top-level private module is private to the top
+# the named layouts of kernel arrays, sampled linear systems). Any other top-level private module is private to the top
 # level; add it here when it is meant to be shared.
-SHARED = ("_errors", "_io", "_signals", "_results", "_validate", "_model", "_geometry", "_layout")
+SHARED = ("_errors", "_io", "_signals", "_results", "_validate", "_model", "_geometry", "_layout", "_lti")
 
 # The signal chain, most upstream layer first. A package may import any package of an earlier
 # layer; within a layer only the edges in ALLOWED_SAME_LAYER. Layer 0 is the foundation: the root

@@ -231,7 +231,8 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
                         "threshold_mps2", "acceptable"}
     assert set(acc) == {"roughness_coefficient_m3", "roughness_coefficient_m3_range", "depth_gauge_4m_m",
                         "iso8608_class", "exceedance_share", "weber_ratio_max", "tilt_deg_max",
-                        "direction_deviation_deg_max", "by_exceedance", "asphalt", "scale", "minutes"}
+                        "direction_deviation_deg_max", "by_exceedance", "asphalt", "scale", "minutes", "transient_ok",
+                        "transient_max_horizontal_accel_mps2"}
     assert set(en) == {"energy_kwh", "energy_per_hour_kwh", "mean_power_w", "peak_power_w", "min_soc", "run_time_h",
                        "energy_by_consumer_kwh", "recuperated_kwh", "losses_kwh", "session_h", "scale", "minutes"}
     assert set(lat) == {"worst_case", "worst_iacl50_s", "worst_iaclgain_s", "steer_90deg_step_s", "verdict"}

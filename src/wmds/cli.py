@@ -16,7 +16,7 @@ from typing import Annotated, Any, Optional
 import typer
 from rich.text import Text
 
-from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_tyres, _cli_vertical_tools
+from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_vertical_studies, _cli_vertical_tools
 from wmds._cli_common import JsonOpt, TyreOpt, err, out, parse_floats, print_json
 from wmds._errors import ParameterError, WmdsError
 from wmds._io import json_default
@@ -88,6 +88,9 @@ def run(
         f"s = {acc.scale:g}: {acc.roughness_coefficient_m3 * 1e6:.3g} cm^3, depth gauge "
         f"{acc.depth_gauge_4m_m * 1e3:.3g} mm, class {acc.iso8608_class}; asphalt (2 mm) is "
         + ("acceptable" if acc.asphalt.acceptable else "too rough")
+        + "; transient horizontal-dynamic disturbances "
+        + ("below the thresholds" if acc.transient_ok else
+           f"PERCEIVED (largest imperceptible step {acc.transient_max_horizontal_accel_mps2:.2g} m/s^2)")
     )
     hx = summary.hexapod
     out.print(
@@ -670,6 +673,10 @@ def acceptable_surface_cmd(
                   + ("[green]within its limits[/]" if u.within_limits else "[bold red]beyond its limits[/]"))
     out.print(f"on that floor: Weber ratio max {result.weber_ratio_max:.3g}, tilt max {result.tilt_deg_max:.3g} deg, "
               f"direction deviation max {result.direction_deviation_deg_max:.3g} deg ({result.elapsed_s:.0f} s)")
+    if result.transient is not None:
+        word = "[green]below the thresholds[/]" if result.transient_ok else "[bold red]perceived[/]"
+        out.print(f"transient horizontal-dynamic disturbances (tyre-sprung, hexapod locked): {word}; "
+                  + " ".join(result.transient.findings()))
 
 
 # --------------------------------------------------------------------------------------------
@@ -678,7 +685,7 @@ def acceptable_surface_cmd(
 _cli_scaling.register(app)
 _cli_power.register(app)
 _cli_vertical_tools.register(vertical_app)
-_cli_tyres.register(vertical_app)
+_cli_vertical_studies.register(vertical_app)
 _cli_latency.register(app)
 _cli_hexapod.register(app)
 

@@ -262,6 +262,9 @@ def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, 
             f"{acc.weber_ratio_max:.3g} (1-7 m/s^2, isolated wheel at constant torque); static tilt on the "
             f"tyres under sustained acceleration up to {acc.tilt_deg_max:.3g} deg, direction error up to "
             f"{acc.direction_deviation_deg_max:.3g} deg (JND 6 deg).",
+            "Transient horizontal-dynamic disturbances (the body pitched and rolled on its tyres when the "
+            "platform accelerates; thresholds 0.17 m/s², 6 °/s, 6 °/s² at the head; "
+            "<code>wmds vertical transient</code>): " + " ".join(acc.transient.findings()),
         ],
         tables=[Table(f"Acceptable floor (s = {acc.scale:g})", ["allowed time above threshold", "roughness, cm^3 (median)",
                                                      "range, cm^3", "depth gauge 4 m, mm", "ISO 8608 class"], rows),
@@ -285,7 +288,8 @@ def _vertical_section(design: Design, motion, run, seed: int) -> tuple[Section, 
             depth_gauge_4m_m=acc.depth_gauge_4m_m, iso8608_class=acc.iso8608_class,
             exceedance_share=acc.exceedance_share, weber_ratio_max=acc.weber_ratio_max,
             tilt_deg_max=acc.tilt_deg_max, direction_deviation_deg_max=acc.direction_deviation_deg_max,
-            by_exceedance=acc.by_exceedance, asphalt=acc.asphalt, scale=acc.scale, minutes=acc.minutes),
+            by_exceedance=acc.by_exceedance, asphalt=acc.asphalt, scale=acc.scale, minutes=acc.minutes,
+            transient_ok=acc.transient_ok, transient_max_horizontal_accel_mps2=acc.transient_max_horizontal_accel_mps2),
     )
     return sec, data
 

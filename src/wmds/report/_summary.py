@@ -140,6 +140,11 @@ class MainJobAcceptable(Result):
         Motion scaling factor.
     minutes : float, min
         Length of the drive.
+    transient_ok : bool or None
+        Transient horizontal-dynamic disturbances below the thresholds (2 m/s^2 step in 50 ms,
+        and along the drive).
+    transient_max_horizontal_accel_mps2 : float or None, m/s^2
+        Largest such step below all transient thresholds.
     """
 
     roughness_coefficient_m3: float
@@ -154,6 +159,8 @@ class MainJobAcceptable(Result):
     asphalt: AsphaltComparison
     scale: float
     minutes: float
+    transient_ok: bool | None
+    transient_max_horizontal_accel_mps2: float | None
 
 
 @dataclass(frozen=True)

@@ -127,23 +127,3 @@ def moving_average(x: np.ndarray, n: int) -> np.ndarray:  # pragma: no cover - j
                 nz -= 1
         out[i] = 0.0 if nz == 0 else s / n
     return out
-
-
-@njit(cache=True)
-def lti_zoh(ad: np.ndarray, bd: np.ndarray, u: np.ndarray, x0: np.ndarray) -> np.ndarray:  # pragma: no cover - jitted
-    """States of ``x[k+1] = Ad x[k] + Bd u[k]`` (one input), shape ``(len(u), n_states)``."""
-    m = u.shape[0]
-    ns = ad.shape[0]
-    out = np.empty((m, ns))
-    x = x0.copy()
-    for k in range(m):
-        for j in range(ns):
-            out[k, j] = x[j]
-        xn = np.zeros(ns)
-        for r in range(ns):
-            acc = bd[r] * u[k]
-            for c in range(ns):
-                acc += ad[r, c] * x[c]
-            xn[r] = acc
-        x = xn
-    return out

@@ -10,7 +10,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wmds._errors import ParameterError
-from wmds.scenario import _kernels
 from wmds.scenario._motion import Event, VehicleMotion
 from wmds.scenario._path import Path, PathBuilder, motion_channels
 
@@ -173,15 +172,12 @@ class SingleTrackParams:
         """States (n, 2) or (n, 4) of :meth:`state_matrices` from rest under the road-wheel angle
         ``delta_rad`` sampled at ``dt_s``, discretised exactly (zero-order hold, matrix
         exponential of the augmented system)."""
-        from scipy.linalg import expm
+        from wmds._lti import simulate
 
         A, B = self.state_matrices(speed_mps, relaxation_length_m=relaxation_length_m)
         ns = A.shape[0]
-        M = np.zeros((ns + 1, ns + 1))
-        M[:ns, :ns] = A * dt_s
-        M[:ns, ns] = B * dt_s
-        E = expm(M)
-        return _kernels.lti_zoh(E[:ns, :ns].copy(), E[:ns, ns].copy(), np.asarray(delta_rad, float), np.zeros(ns))
+        return simulate((A, B.reshape(ns, 1), np.eye(ns), np.zeros((ns, 1))), dt_s, np.asarray(delta_rad, float),
+                        method="zoh")
 
 
 def steering_step(

@@ -56,6 +56,13 @@ from wmds.studies._tyres import (
     TyreVibration,
     tyre_comparison,
 )
+from wmds.studies._transient import (
+    TransientDisturbances,
+    TransientDrive,
+    TransientPeaks,
+    TransientStep,
+    transient_disturbances,
+)
 from wmds.studies._horizontal import HorizontalRun, HorizontalSummary, horizontal_run
 from wmds.studies._scaling import (
     COMMAND_QUANTITIES,
@@ -121,6 +128,12 @@ __all__ = [
     "disturbances_on_floor",
     "indirect_disturbances",
     "static_disturbances",
+    # transient horizontal-dynamic disturbances
+    "TransientDisturbances",
+    "TransientDrive",
+    "TransientPeaks",
+    "TransientStep",
+    "transient_disturbances",
     # solid against pneumatic tyres
     "COMPARISON_CONTROLS",
     "COMPARISON_TYRES",

@@ -34,7 +34,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -51,6 +51,9 @@ from wmds.surface import DEFAULT_PATH_SPACING_M, PathNodes, SurfaceField, iso860
 from wmds.surface import DEFAULT_OMEGA_MAX_RAD_M
 from wmds.tyre import EllipticalCams, MagicFormula, constant_torque_response
 from wmds.vertical import VerticalParams, floor_state, simulate_vertical
+
+if TYPE_CHECKING:  # _transient builds on this module
+    from wmds.studies._transient import TransientDisturbances
 
 Progress = Callable[[str, float], None]
 """``progress(description, fraction_done)`` with fraction_done in [0, 1] of the current task."""
@@ -890,6 +893,14 @@ class AcceptableSurface(Result):
         The details of both disturbances.
     hexapod : HexapodUsage or None
         With control: the largest use over the seeds on the first exceedance's acceptable floors.
+    transient_ok : bool or None
+        Transient horizontal-dynamic disturbances (the tyre-sprung body, hexapod locked) below the
+        thresholds for the 2 m/s^2, 50 ms step and along the drive (None, and left out of the
+        JSON, without ``disturbances``; so are the next two).
+    transient_max_horizontal_accel_mps2 : float or None, m/s^2
+        Largest step (50 ms rise, all directions) below the transient thresholds.
+    transient : TransientDisturbances or None
+        The details (:func:`wmds.studies.transient_disturbances`).
     elapsed_s : float, s
         Wall time.
     """
@@ -916,6 +927,9 @@ class AcceptableSurface(Result):
     direction_deviation_deg_max: float | None = json_field(omit_if_none=True)
     disturbances: FloorDisturbances | None = json_field(omit_if_none=True)
     hexapod: HexapodUsage | None = json_field(omit_if_none=True)
+    transient_ok: bool | None = json_field(omit_if_none=True)
+    transient_max_horizontal_accel_mps2: float | None = json_field(omit_if_none=True)
+    transient: TransientDisturbances | None = json_field(omit_if_none=True)
     elapsed_s: float
 
 
@@ -1137,12 +1151,15 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
     by_e = [_summarise(points, e, relation) for e in exceedances]
     first = by_e[0]
     asphalt_phi = relation.roughness(ASPHALT_DEPTH_GAUGE_M)
-    dist = None
+    dist = trans = None
     if disturbances:
+        from wmds.studies._transient import transient_disturbances
+
         if progress is not None:
             progress("disturbances on the acceptable floor", 0.0)
         dist = disturbances_on_floor(design, vp, motion, pose, first.roughness_coefficient_m3, seed=floor_seed0,
                                      params=p)
+        trans = transient_disturbances(design, tyre=p.tyre, drive=hr.platform)
     return AcceptableSurface(
         **_fields_of(first),
         design=design.name,
@@ -1163,6 +1180,9 @@ def acceptable_surface(design: Design, *, scale: float = 0.7, exceedance: float 
         direction_deviation_deg_max=None if dist is None else dist.static.direction_deviation_deg_max,
         disturbances=dist,
         hexapod=_worst_usage([pt.by_exceedance[f"{first.exceedance:g}"].hexapod for pt in points]),
+        transient_ok=None if trans is None else trans.ok,
+        transient_max_horizontal_accel_mps2=None if trans is None else trans.max_horizontal_accel_mps2,
+        transient=trans,
         elapsed_s=time.perf_counter() - t_start,
     )
 

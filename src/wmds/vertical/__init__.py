@@ -46,6 +46,7 @@ from wmds.vertical._model import (
     head_acceleration,
     linear_matrices,
     modes,
+    horizontal_state_space,
     state_space,
 )
 from wmds.vertical._simulate import (
@@ -78,6 +79,7 @@ __all__ = [
     "head_acceleration",
     "linear_matrices",
     "modes",
+    "horizontal_state_space",
     "state_space",
     # simulation
     "N_DOF",

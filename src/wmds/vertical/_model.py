@@ -443,6 +443,36 @@ def state_space(params: VerticalParams):
     return a, b, c, dmat
 
 
+def horizontal_state_space(params: VerticalParams, cog_height_m: float):
+    """Linear state space (A, B, C, D) from the platform's horizontal acceleration to the body's
+    motion on its tyres (transient horizontal-dynamic disturbances, 02-perception.md).
+
+    Accelerating the platform by (a_x, a_y) in P needs horizontal tyre forces m a at the floor,
+    ``cog_height_m`` below the centre of gravity; their moments about it, M_y = -m a_x h (pitch,
+    positive nose down: accelerating squats the rear) and M_x = m a_y h (roll, positive right side
+    down: accelerating to the left leans the body to the right), drive the linearised body
+    (:func:`linear_matrices`; the support forces are the tyres' vertical forces). The inertial
+    forces of rigid rings are taken at the body's centre of gravity too (their own lever arm,
+    the wheel radius, is left out).
+
+    States as :func:`state_space`; inputs u = (a_x, a_y), m/s^2; outputs y = (z'', theta'', phi'',
+    theta', phi'): m/s^2, rad/s^2, rad/s^2, rad/s, rad/s. At rest the static tilt solves K q = (0, M_y, M_x).
+    """
+    if not (math.isfinite(cog_height_m) and cog_height_m > 0.0):
+        raise ParameterError(f"cog_height_m = {cog_height_m!r}: give the centre of gravity's height above the floor, m")
+    mass, damp, stiff = linear_matrices(params)
+    nd = mass.shape[0]
+    minv = np.linalg.inv(mass)
+    moments = np.zeros((nd, 2))
+    mh = params.mass_kg * cog_height_m
+    moments[1, 0], moments[2, 1] = -mh, mh
+    a = np.block([[np.zeros((nd, nd)), np.eye(nd)], [-minv @ stiff, -minv @ damp]])
+    b = np.vstack([np.zeros((nd, 2)), minv @ moments])
+    c = np.vstack([a[nd:nd + 3, :], np.eye(2 * nd)[nd + 1:nd + 3, :]])
+    dmat = np.vstack([b[nd:nd + 3, :], np.zeros((2, 2))])
+    return a, b, c, dmat
+
+
 def head_acceleration(params: VerticalParams, z_dd: ArrayLike, theta_dd: ArrayLike, phi_dd: ArrayLike,
                       theta: ArrayLike = 0.0, phi: ArrayLike = 0.0) -> dict[str, NDArray[np.float64]]:
     """Accelerations at the driver's head from the body motion (small angles), m/s^2.

@@ -1,5 +1,6 @@
-"""``wmds vertical compare-tyres``: solid against pneumatic tyres (registered on the ``vertical``
-sub-app by :func:`register`)."""
+"""``wmds vertical compare-tyres`` (solid against pneumatic tyres) and ``wmds vertical transient``
+(transient horizontal-dynamic disturbances), registered on the ``vertical`` sub-app by
+:func:`register`."""
 
 from __future__ import annotations
 
@@ -9,7 +10,9 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, err, out, parse_floats, print_json
+import math
+
+from wmds._cli_common import JsonOpt, TyreOpt, err, out, parse_floats, print_json
 from wmds._errors import ParameterError
 
 
@@ -26,7 +29,60 @@ def _check_out(path: Path) -> None:
 
 
 def register(vertical_app: typer.Typer) -> None:
-    """Add ``compare-tyres`` to the ``vertical`` sub-app."""
+    """Add ``compare-tyres`` and ``transient`` to the ``vertical`` sub-app."""
+
+    @vertical_app.command("transient")
+    def transient(
+        design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus-vd2019",
+        tyre: TyreOpt = "design",
+        accel: Annotated[float, typer.Option(help="Magnitude of the reference step, m/s^2.")] = 2.0,
+        rise_time: Annotated[float, typer.Option(help="Its rise time (a linear ramp), s; 0: a true step.")] = 0.05,
+        directions: Annotated[int, typer.Option(help="Directions of the step checked over 360 deg.")] = 72,
+        minutes: Annotated[float, typer.Option(help="Urban drive to evaluate along, min (0: none).")] = 3.0,
+        scale: Annotated[float, typer.Option(help="Motion scaling factor of the drive.")] = 0.7,
+        scenario_seed: Annotated[int, typer.Option(help="Seed of the urban parcours.", min=0)] = 0,
+        as_json: JsonOpt = False,
+    ) -> None:
+        """Transient horizontal-dynamic disturbances: the body pitched and rolled on its tyres by a
+        horizontal acceleration step and along an urban drive, against the translational,
+        rotational-rate and rotational-acceleration thresholds."""
+        from wmds.design import load_design
+        from wmds.studies import transient_disturbances, vertical_params
+
+        d = load_design(design)
+        vertical_params(d, tyre)
+        if not (0.0 <= minutes <= 600.0):
+            raise ParameterError(f"--minutes {minutes!r}: give 0 ... 600 (0: no drive)")
+        if not (0.0 < scale <= 2.0):
+            raise ParameterError(f"--scale {scale!r}: must be in (0, 2]")
+        transient_disturbances(d, tyre=tyre, acceleration_mps2=accel, rise_time_s=rise_time,
+                               directions=directions)  # bad arguments fail before the drive is run
+        drive = None
+        if minutes > 0.0:
+            from wmds.scenario import urban_parcours
+            from wmds.studies import horizontal_run
+
+            with err.status("horizontal chain on the urban drive", spinner="dots") if not as_json else _null():
+                drive = horizontal_run(d, urban_parcours(minutes, seed=scenario_seed), scale=scale).platform
+        res = transient_disturbances(d, tyre=tyre, acceleration_mps2=accel, rise_time_s=rise_time,
+                                     directions=directions, drive=drive)
+        if as_json:
+            print_json(res)
+            return
+        p = res.step.peaks
+        out.print(f"[bold]{d.name}[/] ({tyre} tyre, {res.concept}): {accel:g} m/s^2 step, {rise_time * 1e3:g} ms rise, "
+                  f"worst direction {res.step.direction_deg:g} deg, static tilt {res.step.static_tilt_deg:.3g} deg")
+        out.print(f"  translational acceleration {p.translational_acceleration_max_mps2:.3g} m/s^2 "
+                  f"({p.translational_ratio:.3g} x {res.translational_threshold_mps2:g})")
+        out.print(f"  rotational velocity {math.degrees(p.rotational_velocity_max_radps):.3g} deg/s "
+                  f"({p.rotational_velocity_ratio:.3g} x {math.degrees(res.rotational_velocity_threshold_radps):g})")
+        out.print(f"  rotational acceleration {math.degrees(p.rotational_acceleration_max_radps2):.3g} deg/s^2 "
+                  f"({p.rotational_acceleration_ratio:.3g} x "
+                  f"{math.degrees(res.rotational_acceleration_threshold_radps2):g})")
+        verdict = "[green]below the thresholds[/]" if res.ok else "[bold red]perceived[/]"
+        out.print(f"  verdict: {verdict}")
+        for line in res.findings():
+            out.print("  " + line)
 
     @vertical_app.command("compare-tyres")
     def compare_tyres(
@@ -77,6 +133,12 @@ def register(vertical_app: typer.Typer) -> None:
             print_json(data)
             return
         _print(res)
+
+
+def _null():
+    from contextlib import nullcontext
+
+    return nullcontext()
 
 
 def _write_outputs(res, data: dict, out_dir: Path) -> None:
