@@ -206,7 +206,7 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
     assert en["run_time_h"] == pytest.approx(5328.0 / en["mean_power_w"], rel=0.1)
     assert en["peak_power_w"] >= en["mean_power_w"] > 0
     lat = summary["latency"]
-    assert lat["worst_case"] in ("1.1.1", "1.1.2", "1.2", "2.1.1", "2.1.2", "2.2")
+    assert lat["worst_case"] in ("1.1.1", "1.1.2", "1.2", "2.1.1", "2.1.2", "2.2.1", "2.2.2")
     assert lat["verdict"]["pass"] == (lat["worst_iacl50_s"] <= lat["verdict"]["iacl50_limit_s"]
                                       and lat["worst_iaclgain_s"] <= lat["verdict"]["iaclgain_limit_s"])
     # the typed summary's to_dict() (what --json prints) keeps the keys of summary.json before it

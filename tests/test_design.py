@@ -185,3 +185,41 @@ def test_every_preset_key_is_documented(name):
     missing = [k for k in keys(tomllib.loads(preset_text(name)))
                if k not in ("schema_version", "name", "description") and f"`{k}`" not in text]
     assert not missing, f"keys of {name} not in docs/parameters.md: {missing}"
+
+
+# --------------------------------------------------------------------------- steering check
+def test_design_check_reports_the_90deg_steering_step(capsys, tmp_path):
+    """``wmds design check``: the 90 deg steering step (time-optimal within the drive's limits,
+    and the simulated rig's settling) against the 0.1 s requirement of the MORPHEUS table, with
+    a pass/fail word; a design whose steering inertia is too large for its motor fails."""
+    import json
+
+    from wmds.cli import main
+    from wmds.platform import SteeringDrive
+
+    assert main(["design", "check", "--design", "morpheus", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    drive = SteeringDrive.from_design(load_design("morpheus"))
+    assert data["valid"] is True
+    assert data["steer_90deg_step_s"] == pytest.approx(drive.step_time_s(math.pi / 2)) == pytest.approx(0.093)
+    assert data["steer_90deg_requirement_s"] == 0.1
+    assert data["steer_90deg_step_ok"] is True
+    assert 0.0 < data["steer_90deg_settle_s"] < 0.1
+    assert data["steer_torque_max_nm"] <= data["steer_motor_torque_at_axis_nm"] == 1200.0
+    assert data["steer_peak_power_w"] <= data["steer_motor_peak_power_w"] == 100.0e3
+    assert main(["design", "check", "morpheus"]) == 0
+    text = capsys.readouterr().out
+    assert "90 deg steering step: 93.0 ms" in text and "requirement under 100 ms: PASS" in text
+    # 1.5 kg m^2 read as the wheel unit alone, plus the EMRAX rotor reduced to the axis: the motor
+    # caps the acceleration at 1200 N m / 2.55 kg m^2, 115.6 ms: FAIL
+    heavy = tmp_path / "heavy.toml"
+    heavy.write_text('extends = "morpheus"\nname = "heavy"\n[wheel_unit.steering]\ninertia_kgm2 = 2.5525\n')
+    assert main(["design", "check", str(heavy), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["steer_90deg_step_ok"] is False
+    assert data["steer_90deg_step_s"] == pytest.approx(2 * math.sqrt((math.pi / 2) * 2.5525 / 1200.0))
+    assert main(["design", "check", str(heavy)]) == 0
+    assert "FAIL" in capsys.readouterr().out
+    # FILE or --design, exactly one
+    assert main(["design", "check"]) == 1
+    capsys.readouterr()

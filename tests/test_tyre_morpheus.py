@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from importlib import resources
 
 import numpy as np
@@ -76,3 +77,37 @@ def test_default_tyre_of_a_design_follows_its_radius_and_friction():
     assert spec.radius_m - deflection <= float(r.Re) <= spec.radius_m
     peak = max(abs(float(mf.forces(fz, k, 0.0, 0.0, 5.0).Fx)) for k in np.linspace(0.0, 0.5, 101))
     assert peak / fz == pytest.approx(spec.peak_friction, rel=0.05)
+
+
+# ---- the rolling law: contact ends where the geometric deflection ends ------------------------
+
+
+@pytest.mark.parametrize("rho", [0.49, 0.8, 1.0])
+def test_rolling_law_ends_contact_at_zero_deflection(rho):
+    """The rolling characteristic of the solid tyre (tyre/_vertical.py): F_s at the operating point
+    with the rolling stiffness rho F'(d_s) on both sides (C^1), zero force exactly at zero
+    geometric deflection and none above the floor, monotone, and the static law itself for
+    rho = 1. (The former law, F_s + rho [F(d) - F(d_s)] for every d, still pushed with
+    (1 - rho) F_s at d = 0.)"""
+    from wmds.design import load_design
+
+    d = load_design("morpheus-vd2019")
+    ch = replace(VerticalCharacteristic.of(d.wheel_unit.tyre, per_unit=True), rolling_factor=rho)
+    fs = d.platform.mass_kg * 9.80665 / 3.0
+    ds = ch.deflection_m(fs)
+    eps = 1e-9
+    f = ch.rolling_force_n
+    assert f(0.0, fs) == pytest.approx(fs, rel=1e-12)
+    k = ch.rolling_stiffness_npm(fs)
+    assert (f(eps, fs) - fs) / eps == pytest.approx(k, rel=1e-5)
+    assert (fs - f(-eps, fs)) / eps == pytest.approx(k, rel=1e-5)
+    assert f(-ds, fs) == 0.0 and f(-ds - 1e-4, fs) == 0.0
+    assert f(-ds + 1e-6, fs) > 0.0
+    grid = np.linspace(-ds, 2.0 * ds, 301)
+    assert np.all(np.diff(f(grid, fs)) > 0.0)
+    if rho == 1.0:
+        assert np.allclose(f(grid, fs), ch.force_n(ds + grid), rtol=1e-12, atol=1e-9)
+    # the inverse used by the static disturbances
+    loads = np.linspace(0.0, 3.0 * fs, 61)
+    assert np.allclose(f(ch.rolling_deflection_m(loads, fs), fs), loads, rtol=1e-9, atol=1e-6)
+    assert ch.rolling_deflection_m(-5.0, fs) == pytest.approx(-ds)

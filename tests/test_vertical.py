@@ -27,6 +27,11 @@ def test_rolling_stiffness_and_heave_frequency_follow_the_thesis():
     assert heave.name == "heave"
     assert heave.frequency_hz == pytest.approx(math.sqrt(0.49) * f_static, rel=0.01)
     assert heave.damping_ratio == pytest.approx(0.10, rel=1e-9)
+    # the thesis's static-stiffness heave frequency of the analysed configuration (issue 15): 9.7 Hz
+    from dataclasses import replace
+
+    assert modes(replace(P, rolling_factor=1.0))[0].frequency_hz == pytest.approx(9.7, rel=0.001)
+    assert P.characteristic.stiffness_npm(P.static_load_n) == pytest.approx(1.3e6, rel=0.001)
 
 
 def test_natural_frequencies_against_the_closed_form():

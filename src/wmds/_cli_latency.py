@@ -75,9 +75,11 @@ def register(app: typer.Typer) -> None:
                   f"(visual latency {lo.visual_latency_s * 1e3:.0f} ms): fastest cue (unfiltered) "
                   f"{_ms(lo.fastest_iaclgain_s).strip()} ms, margin {_margin_ms(lo.margin_s)} ms "
                   f"{'ok' if lo.passed else '(the motion cue can lead the visual one)'}")
-        out.print(f"  90 deg steering step: {result.steer_90deg_step_s * 1e3:.0f} ms time-optimal, "
-                  f"{_ms(result.steer_90deg_measured_s).strip()} ms simulated "
-                  f"(full-scale requirement {result.steer_90deg_requirement_s * 1e3:.0f} ms)")
+        req, meas = result.steer_90deg_requirement_s, result.steer_90deg_measured_s
+        steer_ok = result.steer_90deg_step_s <= req and (meas is None or meas <= req)
+        out.print(f"  90 deg steering step: {result.steer_90deg_step_s * 1e3:.1f} ms time-optimal, "
+                  f"{_ms(meas).strip()} ms simulated (2 % settling at standstill, bore torque acting); "
+                  f"requirement under {req * 1e3:.0f} ms: {'[green]PASS[/]' if steer_ok else '[red]FAIL[/]'}")
         out.print("  passenger cars (IACL_50% accelerating): condition, EV, ICE, WMDS")
         for r in result.comparison.rows:
             out.print(f"    {r.condition:20s} {r.electric_iacl50_s * 1e3:4.0f} ms {r.electric_vehicle:14s} "

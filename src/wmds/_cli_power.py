@@ -55,6 +55,13 @@ def register(app: typer.Typer) -> None:
     def energy(
         design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
         scenario_src: Annotated[str, typer.Option("--scenario", help="Scenario .csv/.parquet, or 'urban'.")] = "urban",
+        resample_irregular: Annotated[bool, typer.Option(
+            "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
+                                         "interpolate it linearly onto a uniform grid at its median step "
+                                         "(default: refuse it).")] = False,
+        max_gap_s: Annotated[float, typer.Option(
+            "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
+                                "refused).")] = 0.2,
         minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 20.0,
         seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
         scale: Annotated[float, typer.Option(
@@ -90,7 +97,8 @@ def register(app: typer.Typer) -> None:
             if scenario_src == "urban":
                 motion = scenario.urban_parcours(minutes, seed=seed)
             else:
-                motion = scenario.VehicleMotion.read(scenario_src, sample_rate_hz=1000.0)
+                motion = scenario.VehicleMotion.read(scenario_src, sample_rate_hz=1000.0,
+                                                     resample_irregular=resample_irregular, max_gap_s=max_gap_s)
             bar.update(task, completed=1, description="motion cueing + platform")
 
             def step(done: int, total: int, label: str) -> None:

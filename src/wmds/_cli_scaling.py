@@ -43,6 +43,13 @@ def register(app: typer.Typer) -> None:
         seeds: Annotated[int, typer.Option(help="Number of urban drives (seeds 0..N-1).")] = 4,
         scenario: Annotated[Optional[list[Path]], typer.Option(
             "--scenario", help="Scenario .csv/.parquet instead of the urban parcours (repeatable).")] = None,
+        resample_irregular: Annotated[bool, typer.Option(
+            "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
+                                         "interpolate it linearly onto a uniform grid at its median step "
+                                         "(default: refuse it).")] = False,
+        max_gap_s: Annotated[float, typer.Option(
+            "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
+                                "refused).")] = 0.2,
         out_dir: Annotated[Optional[Path], typer.Option(
             "--out", help="Folder for points/, scaling.json, scaling.csv, scaling.png; reruns reuse "
                           "finished points.")] = None,
@@ -71,7 +78,8 @@ def register(app: typer.Typer) -> None:
                 if name in motions:
                     raise ParameterError(f"--scenario {path}: another scenario has the same name {name!r}; "
                                          "rename one of the files")
-                motions[name] = VehicleMotion.read(path, sample_rate_hz=1000.0)
+                motions[name] = VehicleMotion.read(path, sample_rate_hz=1000.0, resample_irregular=resample_irregular,
+                                                   max_gap_s=max_gap_s)
         with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                       TimeElapsedColumn(), console=err, disable=as_json, transient=True) as bar:
             task = bar.add_task("scaling study", total=None)

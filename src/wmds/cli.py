@@ -137,6 +137,13 @@ def simulate(
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder (platform.parquet, summary.json).")],
     design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
     scenario_src: Annotated[str, typer.Option("--scenario", help="Scenario .csv/.parquet, or 'urban'.")] = "urban",
+    resample_irregular: Annotated[bool, typer.Option(
+        "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
+                                     "interpolate it linearly onto a uniform grid at its median step "
+                                     "(default: refuse it).")] = False,
+    max_gap_s: Annotated[float, typer.Option(
+        "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
+                            "refused).")] = 0.2,
     minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 10.0,
     seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
     scale: Annotated[float, typer.Option(help="Motion scaling factor s.")] = 0.7,
@@ -158,7 +165,8 @@ def simulate(
         with err.status(f"generating {minutes:g} min of urban parcours"):
             motion = scenario.urban_parcours(minutes, seed=seed)
     else:
-        motion = scenario.VehicleMotion.read(scenario_src, sample_rate_hz=1000.0)
+        motion = scenario.VehicleMotion.read(scenario_src, sample_rate_hz=1000.0,
+                                             resample_irregular=resample_irregular, max_gap_s=max_gap_s)
     every = max(1, int(round(1.0 / (record_rate * motion.dt_s))))
     with err.status(f"simulating {motion.duration_s / 60:.1f} min at {1 / motion.dt_s:g} Hz"):
         result = horizontal_run(d, motion, scale=scale, record_every=every)
@@ -218,22 +226,60 @@ def design_show(
         sys.stdout.write(design_to_toml(load_design(name)))
 
 
+def _steering_check(d) -> dict[str, Any]:
+    """The design's steering drive against the 90 deg step requirement (``wmds design check``)."""
+    from wmds.latency import STEER_90DEG_REQUIREMENT_S
+    from wmds.platform import SteeringDrive
+
+    sd = d.wheel_unit.steering
+    drive = SteeringDrive.from_design(d)
+    step, settle = drive.step_time_s(math.pi / 2), drive.settle_time_s(math.pi / 2)
+    req = STEER_90DEG_REQUIREMENT_S
+    motor_t = None if sd.motor_peak_torque_nm is None else sd.motor_peak_torque_nm * sd.gear_ratio
+    return {"steer_90deg_step_s": step, "steer_90deg_settle_s": _json_float(settle),
+            "steer_90deg_requirement_s": req, "steer_90deg_step_ok": bool(step <= req and settle <= req),
+            "steer_torque_max_nm": drive.torque_max_nm, "steer_motor_torque_at_axis_nm": motor_t,
+            "steer_peak_power_w": drive.step_peak_power_w(math.pi / 2), "steer_motor_peak_power_w": sd.motor_peak_power_w}
+
+
+def _json_float(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
 @design_app.command("check")
 def design_check(
-    file: Annotated[Path, typer.Argument(help="Design TOML file to validate.")],
+    file: Annotated[Optional[Path], typer.Argument(help="Design TOML file (or preset name) to validate.")] = None,
+    design: Annotated[Optional[str], typer.Option("--design", help="Preset name or design TOML file "
+                                                  "(instead of FILE).")] = None,
     as_json: JsonOpt = False,
 ) -> None:
-    """Validate a design file and explain each problem (field, value, allowed range)."""
+    """Validate a design file and explain each problem (field, value, allowed range); report its
+    90 deg steering step against the 0.1 s requirement."""
     from wmds.design import load_design
 
-    d = load_design(file)
+    if (file is None) == (design is None):
+        raise ParameterError("give the design either as FILE or as --design NAME, not both or neither")
+    src = file if file is not None else design
+    d = load_design(src)
+    st = _steering_check(d)
     if as_json:
         print_json({"valid": True, "name": d.name, "mass_kg": d.platform.mass_kg,
-                     "tipping_acceleration_mps2": d.platform.tipping_acceleration_mps2()})
+                     "tipping_acceleration_mps2": d.platform.tipping_acceleration_mps2(), **st})
     else:
-        out.print(f"[green]ok[/] {file}: design '{d.name}' is valid "
+        out.print(f"[green]ok[/] {src}: design '{d.name}' is valid "
                   f"(mass {d.platform.mass_kg:g} kg, tipping limit "
                   f"{d.platform.tipping_acceleration_mps2():.3g} m/s^2)")
+        settle = st["steer_90deg_settle_s"]
+        motor = ("" if st["steer_motor_torque_at_axis_nm"] is None else
+                 f" of the motor's {st['steer_motor_torque_at_axis_nm']:.0f} N m")
+        power = ("" if st["steer_motor_peak_power_w"] is None else
+                 f" of {st['steer_motor_peak_power_w'] / 1e3:.0f} kW")
+        out.print(f"  90 deg steering step: {st['steer_90deg_step_s'] * 1e3:.1f} ms time-optimal, "
+                  f"{'never' if settle is None else f'{settle * 1e3:.0f} ms'} to settle within 2 %, "
+                  f"requirement under {st['steer_90deg_requirement_s'] * 1e3:.0f} ms: "
+                  + ("[green]PASS[/]" if st["steer_90deg_step_ok"] else "[red]FAIL[/]")
+                  + f" (torque limit {st['steer_torque_max_nm']:.0f} N m{motor} at the axis, "
+                  f"peak {st['steer_peak_power_w'] / 1e3:.1f} kW{power})")
 
 
 # --------------------------------------------------------------------------------------------
@@ -489,12 +535,20 @@ def scenario_manoeuvre(
 def scenario_stats_cmd(
     file: Annotated[Path, typer.Argument(help="Scenario .csv/.parquet (t_s, v_mps, a_x_mps2, a_y_mps2, "
                                               "yaw_rate_radps).")],
+    resample_irregular: Annotated[bool, typer.Option(
+        "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
+                                     "interpolate it linearly onto a uniform grid at its median step "
+                                     "(default: refuse it).")] = False,
+    max_gap_s: Annotated[float, typer.Option(
+        "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
+                            "refused).")] = 0.2,
     as_json: JsonOpt = False,
 ) -> None:
     """Statistics of a scenario: speeds, standstill, acceleration quantiles."""
     from wmds import scenario
 
-    motion = scenario.VehicleMotion.read(file, sample_rate_hz=None)
+    motion = scenario.VehicleMotion.read(file, sample_rate_hz=None, resample_irregular=resample_irregular,
+                                         max_gap_s=max_gap_s)
     _print_stats(scenario.scenario_stats(motion), as_json, f"{file}:")
 
 

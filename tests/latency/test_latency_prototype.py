@@ -12,6 +12,7 @@ from wmds.cli import main
 from wmds.design import load_design
 from wmds.latency import (
     CASES,
+    STEER_90DEG_REQUIREMENT_S,
     LatencyCondition,
     LatencyParams,
     latency_study,
@@ -19,6 +20,7 @@ from wmds.latency import (
     run_condition,
 )
 from wmds.latency._vehicle import relaxed_steering_step
+from wmds.platform import SteeringDrive
 from wmds.scenario import SingleTrackParams
 
 MORPHEUS = load_design("morpheus")
@@ -38,9 +40,9 @@ def with_steering_time(design, t90):
     return design.model_copy(update={"wheel_unit": wu.model_copy(update={"steering": steering})})
 
 
-def steer_acc_max(t90, fraction=1.05):
+def steer_acc_max(design):
     """The steering drive's torque limit over its inertia (docs/platform-dynamics.md)."""
-    return 4 * (math.pi / 2) / (fraction * t90) ** 2
+    return SteeringDrive.from_design(design).acceleration_max_radps2
 
 
 def test_latency_grows_with_wheel_misalignment_at_standstill():
@@ -60,7 +62,7 @@ def test_reorientation_is_bounded_below_by_the_time_optimal_steering_step():
     theta = math.pi / 2
     # |steering acceleration| <= a_max of the drive; the platform's yaw reaction (about 3.5 rad/s^2)
     # and the aligning moment at standstill add well under 2 %; bore friction only slows it
-    a_eff = 1.02 * steer_acc_max(MORPHEUS.wheel_unit.steering.step_90deg_time_s)
+    a_eff = 1.02 * steer_acc_max(MORPHEUS)
     # fastest entry into the +-2 % band that still stops inside it: accelerate, then brake to the
     # speed from which braking stops within 4 % of theta: (2 sqrt(1.02) - sqrt(0.08)) sqrt(theta/a)
     bound = (2 * math.sqrt(1.02) - math.sqrt(0.08)) * math.sqrt(theta / a_eff)
@@ -85,10 +87,17 @@ def test_reorientation_is_bounded_below_by_the_time_optimal_steering_step():
     assert 0.0 < e["iacl50_s"] - aligned["iacl50_s"] < e["steer_settle_s"]
 
 
-def test_time_optimal_90deg_step_is_the_design_time():
-    # bang-bang without the (non-binding) rate limit: 2 sqrt(theta / a_max) = 1.05 T_90
+def test_time_optimal_90deg_step_meets_the_requirement():
+    # bang-bang without the (non-binding) rate limit: 2 sqrt(theta / a_max) = f T_90 (f = 0.93 in
+    # the preset), under the 0.1 s of the MORPHEUS table; the simulated re-orientations at
+    # standstill (bore torque acting, the platform's yaw reaction) settle within it too
     s = latency_summary_for_report(MORPHEUS)
-    assert s.steer_90deg_step_s == pytest.approx(1.05 * MORPHEUS.wheel_unit.steering.step_90deg_time_s, rel=1e-9)
+    sd = MORPHEUS.wheel_unit.steering
+    assert s.steer_90deg_step_s == pytest.approx(2 * math.sqrt((math.pi / 2) / steer_acc_max(MORPHEUS)), rel=1e-12)
+    assert s.steer_90deg_step_s == pytest.approx(sd.step_time_fraction * sd.step_90deg_time_s, rel=1e-9)
+    assert s.steer_90deg_requirement_s == STEER_90DEG_REQUIREMENT_S == 0.1
+    assert s.steer_90deg_step_s < s.steer_90deg_requirement_s
+    assert s.steer_90deg_measured_s is not None and s.steer_90deg_measured_s < s.steer_90deg_requirement_s
 
 
 def test_steering_limited_delay_scales_with_the_steering_time():
@@ -133,7 +142,15 @@ def test_relaxed_car_has_no_force_jump_and_the_single_track_steady_state():
 def test_quick_study_keys_verdict_and_worst_case():
     s = latency_study(MORPHEUS, quick=True)
     json.dumps(s.to_dict(), allow_nan=False)
-    assert set(s.per_case) == set(CASES)
+    assert set(s.per_case) == set(CASES) and len(CASES) == 7  # the campaign reaches all seven cases
+    # each condition lands in the case its state defines: same heading (offset <= 0.1 rad),
+    # lateral demand, moving (>= 0.1 m/s); 2.2 splits at the standstill limit like 2.1
+    for e in s.cases:
+        same, moving = abs(math.radians(e.heading_offset_deg)) <= 0.1, e.speed_mps >= 0.1
+        lateral = e.direction == "lateral"
+        want = (("1.1.1" if moving else "1.1.2") if lateral else "1.2") if same else (
+            ("2.1." if lateral else "2.2.") + ("1" if moving else "2"))
+        assert e.case == want, e.condition
     assert s.worst_case == "2.1.2"  # the spec's worst case: standstill, wheels 90 deg off
     v = s.verdict
     assert v.not_reached == () and v.passed == (v.iacl50_margin_s >= 0 and v.iaclgain_margin_s >= 0)

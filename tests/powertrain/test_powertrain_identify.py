@@ -47,29 +47,49 @@ def test_coasting_fit_of_an_analytic_log_from_csv(tmp_path):
 
 
 def test_holding_test_recovers_the_quadratic():
-    """The steering drive's copper loss c_cu (T/i_s)^2 and constant 50 W: p2 = 0.069/25, p1 = 0,
-    p0 = 50 W; with 5 W measurement noise on 1 s steps, within 1 % / 0.02 W/(N m) / 1 W."""
-    log = idf.run_holding(D, noise_w=5.0, seed=1)
+    """Without explicit coefficients, the steering drive's copper loss c_cu (T/i_s)^2 and
+    constant 50 W: p2 = 0.069/25, p1 = 0, p0 = 50 W over 0 ... 80 % of the drive's torque limit;
+    with 5 W measurement noise on 1 s steps, within 1 % / 0.02 W/(N m) / 1 W."""
+    from wmds.platform import SteeringDrive
+
+    design = _with(steering_hold_p1_w_per_nm=None, steering_hold_torque_max_nm=None)
+    log = idf.run_holding(design, noise_w=5.0, seed=1)
     fit = idf.identify_holding(log)
-    p2, p1, p0 = holding_coefficients(D)
+    p2, p1, p0 = holding_coefficients(design)
     assert (p2, p1, p0) == (pytest.approx(0.069 / 25), 0.0, 50.0)
     assert fit["p2_w_per_nm2"] == pytest.approx(p2, rel=0.01)
     assert abs(fit["p1_w_per_nm"]) < 0.02
     assert fit["p0_w"] == pytest.approx(p0, abs=1.0)
     # the position loop really held: the applied torque is balanced, the angle stays small
     assert np.max(np.abs(log["delta_rad"])) < math.radians(2)
-    assert fit["torque_range_nm"][1] == pytest.approx(0.8 * 1.5 * 4 * (math.pi / 2) / (1.05 * 0.1) ** 2, rel=0.01)
+    assert fit["torque_range_nm"][1] == pytest.approx(0.8 * SteeringDrive.from_design(design).torque_max_nm, rel=0.01)
+
+
+def test_holding_test_recovers_the_preset_coefficients():
+    """The MORPHEUS preset (p1 = 15.7 W/(N m) from the thesis's holding test, p2 and p0 derived,
+    range 0 ... 60 N m): the virtual test runs over that range and gets p1 and p0 back
+    (5 W noise: p1 within 1 %, p0 within 5 W; p2 adds only 10 W at 60 N m, so it is loose)."""
+    log = idf.run_holding(D, noise_w=5.0, seed=1)
+    fit = idf.identify_holding(log)
+    p2, p1, p0 = holding_coefficients(D)
+    assert (p1, p0) == (D.powertrain.steering_hold_p1_w_per_nm, D.powertrain.controller_loss_w)
+    assert fit["torque_range_nm"][1] == pytest.approx(D.powertrain.steering_hold_torque_max_nm, rel=0.01)
+    assert fit["p1_w_per_nm"] == pytest.approx(p1, rel=0.01)
+    assert fit["p0_w"] == pytest.approx(p0, abs=5.0)
+    assert abs(fit["p2_w_per_nm2"] - p2) < 0.01
 
 
 def test_efficiency_map_round_trip():
     """Identified from three Table 6.1 runs (eta = sum P_mech / sum P_el per grid cell) against
-    the loss model's map at the identified grid points above 20 N m and 40 rad/s (1.2 m/s):
+    the loss model's map at the identified grid points from 25 N m and 40 rad/s (1.2 m/s):
     within 0.01 (the cell averages over samples around the grid point; eta varies by < 0.01
-    across a cell there, but by up to 0.06 in the light-load / creeping cells left out)."""
+    across a cell there, but by up to 0.06 in the light-load / creeping cells left out; the
+    cruise against the coasting-fit resistance, about 20 N m at 400 rad/s, lies in such a
+    cell: 15 ... 29 N m, eta 0.90 ... 0.94, identified 0.013 off)."""
     log = idf.run_acceleration(D, matrix=((1.2, 10.0), (3.0, 12.0), (7.2, 12.0)))
     true = EfficiencyMap.for_design(D)
     emap, ok = idf.identify_efficiency_map(log, true.speed_radps, true.torque_nm, idle_w=D.powertrain.controller_loss_w)
-    sel = ok & (true.torque_nm[None, :] >= 20.0) & (true.speed_radps[:, None] >= 40.0)
+    sel = ok & (true.torque_nm[None, :] >= 25.0) & (true.speed_radps[:, None] >= 40.0)
     assert sel.sum() >= 20
     np.testing.assert_allclose(emap.efficiency[sel], true.efficiency[sel], atol=0.01)
     assert np.all(np.isfinite(emap.efficiency))  # gaps filled

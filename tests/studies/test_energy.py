@@ -41,6 +41,25 @@ def test_summary_by_hand(study):
     assert np.all(np.isfinite(study.energy["p_total_w"]))
 
 
+def test_resistance_and_holding_energy_follow_the_preset(study):
+    """The study books the driving resistance of the preset's coasting fit,
+    m int (k0 |v| + k1 v^2) dt (each wheel carries its load share at its own rolling speed: 1 %
+    for yaw and slip), and the steering drives' conversion losses are the holding power of the
+    recorded steering torques (the thesis's holding regression, 1 kW at 60 N m)."""
+    from wmds.powertrain import holding_power_w
+
+    s = study.summary.energy
+    ch = study.run.platform.channels
+    dt = s["dt_s"]
+    pt = D.powertrain
+    v = np.hypot(ch["v_p_x_mps"], ch["v_p_y_mps"])
+    w_res = D.platform.mass_kg * np.sum(pt.resistance_k0_mps2 * v + pt.resistance_k1_per_s * v * v) * dt
+    assert s["losses_by_kind_kwh"]["driving_resistance"] * 3.6e6 == pytest.approx(w_res, rel=0.01)
+    hold = sum(np.sum(holding_power_w(D, ch[f"steer_torque{i}_nm"])) for i in (1, 2, 3)) * dt
+    assert s["losses_by_kind_kwh"]["steering_conversion"] * 3.6e6 == pytest.approx(hold, rel=1e-9)
+    assert 900.0 <= float(holding_power_w(D, 60.0)) <= 1100.0
+
+
 def test_summary_has_the_json_keys(study):
     # `wmds energy --json` before the typed results: the powertrain's summary, then the study's keys
     out = study.summary.to_dict()
@@ -80,10 +99,15 @@ def test_cli_energy_json_keys(capsys):
 @pytest.mark.parametrize("experiment, keys", [("coasting", ("k0_mps2", "k1_per_s")),
                                               ("holding", ("p2_w_per_nm2", "p1_w_per_nm", "p0_w"))])
 def test_cli_identify_virtual(capsys, experiment, keys):
+    """The virtual experiments give back the preset's values (``true_*``): the coasting fit of
+    the thesis within 2 % (k0) / 3 % (k1) (slip, smoothed sign), the holding regression exactly
+    (no noise)."""
     code, out, err = _cli(capsys, "powertrain", "identify", "--experiment", experiment, "--virtual", "--json")
     assert code == 0, err
     res = json.loads(out)
     assert all(k in res for k in keys)
+    for k in keys:
+        assert res[k] == pytest.approx(res[f"true_{k}"], rel=0.03, abs=1e-6)
 
 
 def test_cli_identify_csv_and_errors(capsys, tmp_path):

@@ -115,7 +115,7 @@ def test_linear_campaign_recovers_heave_mode(params):
     """Exactly linear tyre (tangent at the static load): the averaged bar response has the closed-form
     heave frequency and damping ratio."""
     f0, zeta = heave_closed_form(params)
-    assert f0 == pytest.approx(6.907, abs=0.005)  # sqrt(0.49) x the 9.87 Hz static frequency
+    assert f0 == pytest.approx(0.7 * 9.7, abs=0.005)  # sqrt(0.49) x the thesis's 9.7 Hz static frequency
     setup = BarSetup(floor="tracks")
     c = bar_campaign(params.linearised(), (2.0, 3.0), 12, seed=3, setup=setup)
     for s in c.speeds:
@@ -130,11 +130,12 @@ def test_linear_campaign_recovers_heave_mode(params):
 
 
 def test_nonlinear_small_bar_recovers_rolling_frequency(params):
-    """Nonlinear tyre, 3 mm bar on a very smooth floor (so the response is the bar's), speeds at
-    which no tyre leaves the floor: the amplitudes stay in the near-linear range, so the identified
-    values are the linearised ones."""
+    """Nonlinear tyre, 2 mm bar on a very smooth floor (so the response is the bar's), speeds at
+    which no tyre leaves the floor (a 3 mm bar lifts the wheels off at 3 m/s: contact ends where
+    the geometric deflection, 4.2 mm static, ends): the amplitudes stay in the near-linear range,
+    so the identified values are the linearised ones."""
     f0, zeta = heave_closed_form(params)
-    setup = BarSetup(floor="tracks", bar=Bar(height_m=0.003), floor_roughness_m3=1e-10)
+    setup = BarSetup(floor="tracks", bar=Bar(height_m=0.002), floor_roughness_m3=1e-10)
     c = bar_campaign(params, (1.0, 3.0), 6, seed=1, setup=setup)
     for s in c.speeds:
         assert s.contact_lost_share == 0.0

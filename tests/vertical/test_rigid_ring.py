@@ -88,7 +88,7 @@ def test_body_modes_on_rings():
 
 def test_worn_solid_tyre_static_frequency():
     """05-vertical.md: the worn tyre's static-stiffness heave frequency is 13.4 Hz (one third of the
-    1015 kg body per tyre); the worn characteristic c2 = 265.9 N/mm, c1 = 430 N/mm^2 gives it."""
+    1050 kg body per tyre); the worn characteristic c2 = 265.9 N/mm, c1 = 443 N/mm^2 gives it."""
     worn = VerticalParams.from_design(VD, "solid-worn")
     static = replace(worn, rolling_factor=1.0)
     assert modes(static)[0].frequency_hz == pytest.approx(13.4, rel=0.005)

@@ -231,18 +231,31 @@ class Steering(_Frozen):
     position gain kp = ``position_gain_per_step_time`` / T_90 and the rate gain
     kv = ``rate_gain_per_step_time`` / T_90; the position loop decelerates at
     ``deceleration_fraction`` acc_max. With the defaults a 90 deg step settles within 2 % in
-    about T_90.
+    about T_90. Where the steering motor's envelope is given (``motor_peak_torque_nm``,
+    ``motor_peak_power_w``), the drive cannot exceed it: acc_max is capped at
+    T_motor i / J and the rate limit at the corner speed P_motor / (J acc_max), so a motor too weak
+    for the sizing lengthens the step (``wmds design check`` reports the step time against
+    the 0.1 s requirement).
 
     Attributes
     ----------
     motor : str
     gear_ratio : float, -
+        Steering motor speed / steering-axis speed.
     inertia_kgm2 : float, kg m^2
-        Inertia of the wheel unit about its steering axis.
+        Everything that turns about the steering axis, reduced to it: the wheel unit and the
+        steering motor's rotor (J_rotor i^2). MORPHEUS [chosen 1.5]: with the EMRAX 228 rotor
+        (0.0421 kg m^2, datasheet) at i = 5 the rotor alone is 1.05 kg m^2 of it
+        (docs/platform-dynamics.md, steering drive).
     step_90deg_time_s : float, s
-        Required (or achieved) time for a 90 deg steering step.
+        Required time T_90 of a 90 deg steering step (the sizing target).
     step_time_fraction : float, -
-        f above [chosen 1.05].
+        f above [chosen 0.93, as the presets: the time-optimal 90 deg step takes 0.93 T_90, so
+        that with the bore torque at standstill it still meets T_90; docs/platform-dynamics.md].
+    motor_peak_torque_nm : float or None, N m
+        Peak torque of the steering motor (motor side) [None: not checked].
+    motor_peak_power_w : float or None, W
+        Peak power of the steering motor [None: not checked].
     rate_limit_factor : float, -
         [chosen 1.25: the rate limit leaves the time-optimal step nearly bang-bang].
     rate_max_radps : float or None, rad/s
@@ -260,12 +273,14 @@ class Steering(_Frozen):
     gear_ratio: float = Field(gt=0.0, le=1000.0)
     inertia_kgm2: float = Field(gt=0.0, le=1.0e4)
     step_90deg_time_s: float = Field(gt=0.0, le=10.0)
-    step_time_fraction: float = Field(1.05, gt=0.1, le=10.0)
+    step_time_fraction: float = Field(0.93, gt=0.1, le=10.0)
     rate_limit_factor: float = Field(1.25, gt=0.1, le=100.0)
     rate_max_radps: float | None = Field(None, gt=0.0, le=1.0e4)
     position_gain_per_step_time: float = Field(12.0, gt=0.0, le=1.0e4)
     rate_gain_per_step_time: float = Field(50.0, gt=0.0, le=1.0e5)
     deceleration_fraction: float = Field(0.8, gt=0.0, le=1.0)
+    motor_peak_torque_nm: float | None = Field(None, gt=0.0, le=1.0e5)
+    motor_peak_power_w: float | None = Field(None, gt=0.0, le=1.0e7)
 
 
 class WheelUnit(_Frozen):
@@ -431,10 +446,11 @@ class Powertrain(_Frozen):
     Attributes
     ----------
     resistance_k0_mps2 : float, m/s^2
-        Constant term of the driving resistance F_R = m (k0 + k1 v) [chosen 0.15: the solid
-        tyre's rolling-resistance coefficient 0.015 (tyre file QSY1) times g].
+        Constant term of the driving resistance F_R = m (k0 + k1 v) [chosen 0.225, as the MORPHEUS
+        presets: the coasting experiments' 0.2 m/s^2 at standstill, scaled by the rotating masses
+        (m + 3 J_w / R^2) / m; docs/powertrain.md].
     resistance_k1_per_s : float, 1/s
-        Speed term [chosen 0.01: bearing, gearbox and hysteresis losses growing with speed].
+        Speed term [chosen 0.16: their 0.7 m/s^2 at 3.5 m/s, scaled likewise].
     motor_copper_loss_w_per_nm2 : float, W/(N m)^2
         Loss model of motor + controller (motor side): P_loss = c_cu T^2 + c_fe w + c_fr w^2 + c_0
         [chosen 0.069: 4 kW copper loss at the EMRAX's 240 N m peak].
@@ -451,7 +467,13 @@ class Powertrain(_Frozen):
     steering_hold_p2_w_per_nm2, steering_hold_p1_w_per_nm, steering_hold_p0_w : float or None
         Electric holding power of one steering drive P_hold = p2 T^2 + p1 |T| + p0, T at the
         steering axis [chosen None: derived from the loss model, p2 = c_cu / i_s^2, p1 = 0,
-        p0 = c_0; identify them with the holding-torque test].
+        p0 = c_0; identify them with the holding-torque test]. The MORPHEUS presets set p1 [F/C]
+        15.7 W/(N m): about 1 kW at 60 N m as in the thesis's holding test (docs/powertrain.md).
+    steering_hold_torque_max_nm : float or None, N m
+        Top of the torque range the holding coefficients were identified over. Above it the
+        regression is not extrapolated: P_hold(|T|) = P_hold(T_r) + c_cu / i_s^2 (T^2 - T_r^2),
+        only the loss model's copper loss keeps growing [chosen None: the regression at every
+        torque; MORPHEUS presets [F/C] 60, the range of the thesis's holding test].
     auxiliary_power_w : float, W
         Constant low-voltage consumers (safety system, electronics, measurement) [chosen 500].
     hexapod_standby_w : float, W
@@ -470,8 +492,8 @@ class Powertrain(_Frozen):
         per-wheel mechanical power cap [chosen 0.9].
     """
 
-    resistance_k0_mps2: float = Field(0.15, ge=0.0, le=10.0)
-    resistance_k1_per_s: float = Field(0.01, ge=0.0, le=10.0)
+    resistance_k0_mps2: float = Field(0.225, ge=0.0, le=10.0)
+    resistance_k1_per_s: float = Field(0.16, ge=0.0, le=10.0)
     motor_copper_loss_w_per_nm2: float = Field(0.069, ge=0.0, le=1.0e3)
     motor_iron_loss_w_s: float = Field(1.0, ge=0.0, le=1.0e4)
     motor_friction_loss_w_s2: float = Field(0.0017, ge=0.0, le=1.0e2)
@@ -480,6 +502,7 @@ class Powertrain(_Frozen):
     steering_hold_p2_w_per_nm2: float | None = Field(None, ge=0.0, le=1.0e3)
     steering_hold_p1_w_per_nm: float | None = Field(None, ge=-1.0e3, le=1.0e3)
     steering_hold_p0_w: float | None = Field(None, ge=0.0, le=1.0e5)
+    steering_hold_torque_max_nm: float | None = Field(None, gt=0.0, le=1.0e6)
     auxiliary_power_w: float = Field(500.0, ge=0.0, le=1.0e6)
     hexapod_standby_w: float = Field(300.0, ge=0.0, le=1.0e6)
     hexapod_efficiency: float = Field(0.6, gt=0.0, le=1.0)

@@ -3,7 +3,7 @@
 - Indicators: :func:`indicator_times` (IACL_50%, IACL_gain), the measurement model
   :func:`measurement_filter` (causal Butterworth), :func:`filter_group_delay_s`,
   :func:`measurement_noise`;
-- the case analysis: :func:`classify_case` (cases 1.1.1, 1.1.2, 1.2, 2.1.1, 2.1.2, 2.2);
+- the case analysis: :func:`classify_case` (the seven cases 1.1.1, 1.1.2, 1.2, 2.1.1, 2.1.2, 2.2.1, 2.2.2);
 - the campaigns on the virtual prototype: :class:`LatencyParams`, :class:`LatencyCondition`,
   :func:`run_condition`, :func:`campaign_conditions`, :func:`latency_study` (verdict against
   the limits, comparison with passenger cars :data:`PASSENGER_CARS`), returning a

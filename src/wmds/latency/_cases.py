@@ -5,9 +5,16 @@ so the wheel units may have to turn before they can push. :func:`classify_case` 
 at the step to the spec's cases:
 
 - (1) same heading: (1.1) lateral demand, (1.1.1) at speed, (1.1.2) near standstill;
-  (1.2) longitudinal demand;
-- (2) different heading: (2.1) lateral demand, (2.1.1) at speed, (2.1.2) near standstill (the
-  worst case, wheels up to 90 deg off the demand); (2.2) longitudinal demand.
+  (1.2) longitudinal demand (the drives only overcome friction and inertia, at any speed);
+- (2) different heading (washout active): (2.1) lateral demand, (2.1.1) at speed (re-orient by
+  less than 90 deg, then slip), (2.1.2) near standstill (the worst case, wheels up to 90 deg off
+  the demand); (2.2) longitudinal demand, "same as 2.1" in the source, so split the same way:
+  (2.2.1) at speed, (2.2.2) near standstill.
+
+Seven cases. The limits between them are [chosen]: "near standstill" is below
+``standstill_speed_mps`` = 0.1 m/s (the motion controller's ``v_blend``), "same heading" within
+``heading_tolerance_rad`` = 0.1 rad, and "lateral" is a demand more lateral than longitudinal in
+the driver's frame (|sin| > |cos| of its direction; a tie counts as longitudinal).
 """
 
 from __future__ import annotations
@@ -20,8 +27,10 @@ from numpy.typing import ArrayLike
 
 from wmds._errors import ParameterError
 
-#: Cases in the spec's order of severity (ties of the worst case go to the later one).
-CASES: tuple[str, ...] = ("1.2", "1.1.1", "2.2", "2.1.1", "1.1.2", "2.1.2")
+#: The seven cases in the spec's order of severity (ties of the worst case go to the later one):
+#: no re-orientation (1.2), slip at speed (1.1.1, then 2.2.1 and 2.1.1 with the heading off),
+#: re-orientation near standstill (1.1.2, 2.2.2) and the spec's worst case 2.1.2 last.
+CASES: tuple[str, ...] = ("1.2", "1.1.1", "2.2.1", "2.1.1", "1.1.2", "2.2.2", "2.1.2")
 
 CASE_DESCRIPTIONS: dict[str, str] = {
     "1.1.1": "same heading, lateral demand at speed: slip angle builds up as in a car",
@@ -29,7 +38,8 @@ CASE_DESCRIPTIONS: dict[str, str] = {
     "1.2": "same heading, longitudinal demand: drives overcome friction and inertia",
     "2.1.1": "different heading, lateral demand at speed: re-orient by less than 90 deg, then slip",
     "2.1.2": "different heading, lateral demand near standstill: wheels up to 90 deg off (worst case)",
-    "2.2": "different heading, longitudinal demand: as 2.1",
+    "2.2.1": "different heading, longitudinal demand at speed: as 2.1.1, re-orient by less than 90 deg, then slip",
+    "2.2.2": "different heading, longitudinal demand near standstill: as 2.1.2, wheels up to 90 deg off",
 }
 
 
@@ -40,7 +50,8 @@ class LatencyCase:
     Attributes
     ----------
     case : str
-        ``"1.1.1"``, ``"1.1.2"``, ``"1.2"``, ``"2.1.1"``, ``"2.1.2"`` or ``"2.2"``.
+        One of :data:`CASES`: ``"1.1.1"``, ``"1.1.2"``, ``"1.2"``, ``"2.1.1"``, ``"2.1.2"``,
+        ``"2.2.1"`` or ``"2.2.2"``.
     same_heading : bool
         Platform heading within the tolerance of the virtual vehicle's.
     lateral : bool
@@ -119,5 +130,5 @@ def classify_case(
     if lateral:
         case = ("1.1.1" if moving else "1.1.2") if same else ("2.1.1" if moving else "2.1.2")
     else:
-        case = "1.2" if same else "2.2"
+        case = "1.2" if same else ("2.2.1" if moving else "2.2.2")
     return LatencyCase(case, same, lateral, moving, mis)

@@ -42,7 +42,8 @@ PASSENGER_CARS: tuple[tuple[str, str, float, str, float], ...] = (
 )
 #: Lateral response of regular passenger cars (yaw rate to steering), s.
 CAR_LATERAL_RESPONSE_S = 0.190
-#: Full-scale WMDS requirement: a 90 deg steering step within this time, s.
+#: A 90 deg steering step within this time, s: the MORPHEUS table of the feasibility thesis, for
+#: the prototype and the full-scale concept (checked by ``wmds design check`` and ``wmds latency``).
 STEER_90DEG_REQUIREMENT_S = 0.100
 
 
@@ -53,9 +54,19 @@ class LatencyParams:
     Attributes
     ----------
     iacl50_limit_s : float, s
-        Upper limit of IACL_50% (0.135, "about 135 ms" in the sources).
+        Upper limit of IACL_50% (0.135, "about 135 ms" in the sources; the Nissan LEAF's
+        IACL_50% coasting at 20 km/h in the car table).
     iaclgain_limit_s : float, s
-        Upper limit of IACL_gain [chosen 0.100: its middle digit is illegible in the source].
+        Upper limit of IACL_gain [chosen 0.058]. The source's value has an illegible middle
+        digit and a legible last digit 8 (0.?8 s). Read against the spec's other numbers
+        (docs/latency.md, "Limits of the verdict"): 8-38 ms lie at or below the visual
+        latency of tens of ms that the motion cue must not lead (``visual_latency_s``);
+        108-128 ms (1?8 ms) would hardly ever bind before the 135 ms IACL_50% limit
+        (0.2 m/s^2 comes before 50 % of any step above 0.4 m/s^2); a car-like response (dead
+        time 25-55 ms, then a ramp or first-order rise) that reaches 50 % of a 2 m/s^2 step in
+        135 ms crosses 0.2 m/s^2 after about 42-71 ms, so 78-98 ms would be weaker than the
+        135 ms criterion. Of 48, 58 and 68 ms the middle one is taken; the verdict at the
+        other two is in docs/latency.md. (Before: 0.100, a reading that ignored the 8.)
     gain_threshold_mps2 : float, m/s^2
         IACL_gain threshold (0.2, from the sources).
     visual_latency_s : float, s
@@ -109,7 +120,7 @@ class LatencyParams:
     """
 
     iacl50_limit_s: float = 0.135
-    iaclgain_limit_s: float = 0.100
+    iaclgain_limit_s: float = 0.058
     gain_threshold_mps2: float = 0.2
     visual_latency_s: float = 0.040
     filter_cutoff_hz: float = 30.0
@@ -412,7 +423,7 @@ class LatencyCaseResult(Result):
     Attributes
     ----------
     case : str
-        Case of the classifier (``1.1.1`` ... ``2.2``).
+        Case of the classifier (one of the seven ``CASES``, ``1.2`` ... ``2.1.2``).
     campaign, kind, direction : str
         As in :class:`LatencyCondition`.
     amplitude_mps2 : float, m/s^2
@@ -691,7 +702,7 @@ class LatencyStudy(Result):
     steer_90deg_measured_s : float or None, s
         Settling of the simulated 90 deg re-orientations (worst).
     steer_90deg_requirement_s : float, s
-        The full-scale requirement.
+        The requirement (:data:`STEER_90DEG_REQUIREMENT_S`, prototype and full-scale).
     verdict : LatencyVerdict
     comparison : CarComparison
     filter : MeasurementFilterInfo
@@ -747,7 +758,7 @@ class LatencySummary(Result):
     worst_iacl50_s, worst_iaclgain_s : float or None, s
         Those worst values, simulator's part (None: not reached).
     steer_90deg_step_s, steer_90deg_requirement_s : float, s
-        Time-optimal 90 deg steering step and the full-scale requirement.
+        Time-optimal 90 deg steering step and the requirement (prototype and full-scale).
     steer_90deg_measured_s : float or None, s
         Settling of the simulated 90 deg re-orientations.
     verdict : LatencyVerdict

@@ -56,11 +56,18 @@ class SteeringDrive:
     def from_design(cls, design: Design) -> SteeringDrive:
         """Tuned from the design's 90 deg step time T_90 (``design.Steering``): acc_max =
         4 (pi/2) / (f T_90)^2, rate limit (factor) sqrt(acc_max pi/2), kp = (kp T_90) / T_90,
-        kv = (kv T_90) / T_90."""
+        kv = (kv T_90) / T_90. Within the steering motor's envelope where the design gives it:
+        acc_max <= T_motor i / J (peak torque through the gear ratio over the inertia at the
+        axis) and rate limit <= P_motor / (J acc_max) (the corner speed at full torque), so a
+        motor too weak for T_90 makes the step slower than the sizing (:meth:`step_time_s`)."""
         sd = design.wheel_unit.steering
         t90 = sd.step_90deg_time_s
         acc = 4.0 * (math.pi / 2) / (sd.step_time_fraction * t90) ** 2
+        if sd.motor_peak_torque_nm is not None:
+            acc = min(acc, sd.motor_peak_torque_nm * sd.gear_ratio / sd.inertia_kgm2)
         rate = sd.rate_max_radps if sd.rate_max_radps is not None else sd.rate_limit_factor * math.sqrt(acc * math.pi / 2)
+        if sd.motor_peak_power_w is not None:
+            rate = min(rate, sd.motor_peak_power_w / (sd.inertia_kgm2 * acc))
         return cls(inertia_kgm2=sd.inertia_kgm2, acceleration_max_radps2=acc, rate_max_radps=rate,
                    position_gain_1ps=sd.position_gain_per_step_time / t90,
                    rate_gain_1ps=sd.rate_gain_per_step_time / t90, deceleration_fraction=sd.deceleration_fraction)
@@ -74,6 +81,26 @@ class SteeringDrive:
         """Time-optimal rest-to-rest step of ``angle_rad`` within the rate and acceleration limits
         (bang-bang, :func:`wmds.platform.steering_step_time`), s."""
         return steering_step_time(angle_rad, self.rate_max_radps, self.acceleration_max_radps2)
+
+    def step_peak_power_w(self, angle_rad: float = math.pi / 2) -> float:
+        """Peak mechanical power of the time-optimal step of ``angle_rad``: the torque limit
+        times the peak rate min(rate_max, sqrt(acc_max angle)), W (the lifted wheel unit; the
+        bore torque at standstill adds to the torque while accelerating)."""
+        return self.torque_max_nm * min(self.rate_max_radps, math.sqrt(self.acceleration_max_radps2 * abs(angle_rad)))
+
+    def settle_time_s(self, angle_rad: float = math.pi / 2, *, tolerance: float = 0.02, dt_s: float = 1e-3) -> float:
+        """Time the simulated rig (from rest, no external torque) takes to enter and stay within
+        ``tolerance`` x ``angle_rad`` of a step to ``angle_rad``, s, over a window of 5 x the
+        time-optimal step plus 0.2 s; ``inf`` if it is still outside at the window's end."""
+        if not (angle_rad != 0 and math.isfinite(angle_rad) and tolerance > 0 and dt_s > 0):
+            raise ParameterError("settle_time_s: angle_rad must be non-zero, tolerance and dt_s positive")
+        n = int(math.ceil((5.0 * self.step_time_s(angle_rad) + 0.2) / dt_s))
+        t = np.arange(1, n + 1) * dt_s
+        y = self.simulate(t, {"delta_ref_rad": np.full(n, float(angle_rad))}, dt_s=dt_s)["delta_rad"]
+        bad = np.flatnonzero(np.abs(y - angle_rad) > tolerance * abs(angle_rad))
+        if bad.size and bad[-1] == n - 1:
+            return math.inf
+        return float((bad[-1] + 1) * dt_s) if bad.size else 0.0
 
     def parameter_array(self, dt_s: float) -> NDArray[np.float64]:
         """The kernel's block (layout ``_kernels.STEER``) at the step ``dt_s``; the rate loop is

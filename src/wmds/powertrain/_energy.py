@@ -61,7 +61,11 @@ def holding_coefficients(design: Design) -> tuple[float, float, float]:
     the **drive** motor's coefficients ``motor_copper_loss_w_per_nm2`` and ``controller_loss_w``
     for the steering motor [chosen: right for MORPHEUS, whose steering motor is also an EMRAX
     228; a design with a different steering motor should give identified holding coefficients
-    (``wmds powertrain identify --experiment holding``)]."""
+    (``wmds powertrain identify --experiment holding``)]. The copper-loss derivation gives only
+    about 60 W at 60 N m where the thesis's holding experiment spans up to about 1 kW; the
+    MORPHEUS presets therefore set ``steering_hold_p1_w_per_nm`` (a linear term, [F/C] 15.7 W/(N m))
+    and keep p2, p0 derived, valid up to ``steering_hold_torque_max_nm`` = 60 N m
+    (:func:`holding_power_w`; docs/powertrain.md)."""
     pt = design.powertrain
     i_s = design.wheel_unit.steering.gear_ratio
     p2 = pt.steering_hold_p2_w_per_nm2
@@ -73,10 +77,20 @@ def holding_coefficients(design: Design) -> tuple[float, float, float]:
 
 
 def holding_power_w(design: Design, torque_nm) -> np.ndarray:
-    """Electric holding power of one steering drive at axis torque T, W."""
+    """Electric holding power of one steering drive at axis torque T, W.
+
+    P_hold = p2 T^2 + p1 |T| + p0 (:func:`holding_coefficients`). With
+    ``powertrain.steering_hold_torque_max_nm`` = T_r set, the regression is used only over the
+    range it was identified on: above T_r, P_hold(T_r) + c_cu / i_s^2 (T^2 - T_r^2) (only the
+    loss model's copper loss keeps growing)."""
     p2, p1, p0 = holding_coefficients(design)
     t = np.abs(np.asarray(torque_nm, float))
-    return p2 * t * t + p1 * t + p0
+    t_r = design.powertrain.steering_hold_torque_max_nm
+    if t_r is None:
+        return p2 * t * t + p1 * t + p0
+    tc = np.minimum(t, t_r)
+    cu = design.powertrain.motor_copper_loss_w_per_nm2 / design.wheel_unit.steering.gear_ratio ** 2
+    return p2 * tc * tc + p1 * tc + p0 + cu * (t * t - tc * tc)
 
 
 def hexapod_power_w(design: Design, t_s, tilt_x_rad, tilt_y_rad) -> tuple[np.ndarray, np.ndarray]:

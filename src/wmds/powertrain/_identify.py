@@ -31,7 +31,7 @@ import numpy as np
 from wmds._errors import InputFileError, ParameterError
 from wmds.design import Design
 from wmds.powertrain._efficiency import EfficiencyMap, MotorLossModel
-from wmds.powertrain._energy import holding_coefficients
+from wmds.powertrain._energy import holding_coefficients, holding_power_w
 
 LOG_COLUMNS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "coasting": (("t_s", "v_mps"), ("coast",)),
@@ -166,16 +166,22 @@ def run_holding(design: Design, *, lever_m: float = 0.3, force_steps_n: tuple[fl
     The wheel unit is lifted (no tyre moments); its steering drive (the rig of
     :class:`wmds.platform.SteeringDrive`) holds delta = 0 while an external tangential force F at
     lever ``lever_m`` [chosen 0.3 m] is raised step-wise (default 0 ... 80 % of the drive's torque
-    limit in 9 steps). The electric power of the steering drive is the loss model's (motor side:
-    T / i_s, w i_s), plus optional Gaussian measurement noise. Returns ``t_s``, ``force_n``,
+    limit in 9 steps; 0 ... ``powertrain.steering_hold_torque_max_nm`` where the design sets the
+    range of its holding experiment, as the MORPHEUS presets do). The electric power of the steering drive is the energy model's
+    (:func:`wmds.powertrain.evaluate_energy`): P_el = T delta_dot + P_hold(|T|) with the design's
+    holding coefficients (:func:`holding_coefficients`), so that the test recovers what the energy
+    model uses, also where the design sets them explicitly (MORPHEUS: p1 from the thesis's
+    holding experiment); with ``loss`` given, the loss model's instead (motor side: T / i_s,
+    w i_s). Plus optional Gaussian measurement noise. Returns ``t_s``, ``force_n``,
     ``torque_nm`` (drive torque at the axis, opposing the external one), ``p_el_w``, ``delta_rad``.
     """
     from wmds.platform import SteeringDrive
 
     drive = SteeringDrive.from_design(design)
     if force_steps_n is None:
-        force_steps_n = tuple(np.linspace(0.0, 0.8 * drive.torque_max_nm / lever_m, 9))
-    loss = loss or MotorLossModel.from_design(design)
+        t_top = design.powertrain.steering_hold_torque_max_nm
+        t_top = 0.8 * drive.torque_max_nm if t_top is None else min(t_top, 0.8 * drive.torque_max_nm)
+        force_steps_n = tuple(np.linspace(0.0, t_top / lever_m, 9))
     i_s = design.wheel_unit.steering.gear_ratio
     n_step = int(round(step_s / dt_s))
     n = n_step * len(force_steps_n)
@@ -183,7 +189,10 @@ def run_holding(design: Design, *, lever_m: float = 0.3, force_steps_n: tuple[fl
     t = np.arange(1, n + 1) * dt_s
     rig = drive.simulate(t, {"delta_ref_rad": np.zeros(n), "external_torque_nm": force * lever_m}, dt_s=dt_s)
     torque, delta, p_mech_rate = rig["torque_nm"], rig["delta_rad"], rig["delta_rate_radps"]
-    p_el = loss.electric_power_w(p_mech_rate * i_s, torque / i_s)
+    if loss is None:
+        p_el = torque * p_mech_rate + holding_power_w(design, torque)
+    else:
+        p_el = loss.electric_power_w(p_mech_rate * i_s, torque / i_s)
     if noise_w > 0:
         p_el = p_el + np.random.default_rng(seed).normal(0.0, noise_w, n)
     return {"t_s": t, "force_n": force, "torque_nm": torque, "p_el_w": p_el,

@@ -630,8 +630,9 @@ def _latency_section(design: Design) -> tuple[Section, MainJobLatency]:
             "Acceleration steps and 90 deg steering steps of the virtual car on the virtual prototype, the "
             "acceleration at the driver filtered as a measured signal would be (docs/latency.md); the quick "
             f"campaign here, the full one with <code>wmds latency</code>. Time-optimal 90 deg steering step: "
-            f"{lat.steer_90deg_step_s * 1e3:.0f} ms (full-scale requirement "
-            f"{lat.steer_90deg_requirement_s * 1e3:.0f} ms).",
+            f"{lat.steer_90deg_step_s * 1e3:.0f} ms against the requirement of "
+            f"{lat.steer_90deg_requirement_s * 1e3:.0f} ms (prototype and full-scale concept): "
+            + ("met." if lat.steer_90deg_step_s <= lat.steer_90deg_requirement_s else "NOT met."),
         ],
         tables=[Table("Worst latency per case, ms", ["case", "condition", "IACL_50%", "IACL_gain"], case_rows),
                 Table("IACL_50% when accelerating, ms", ["initial condition", "WMDS", "electric car", "combustion car"],

@@ -2,7 +2,8 @@
 
 - :class:`VehicleMotion` (a named-signal container like every model result): time, speed,
   body-frame accelerations and rates, optional earth-frame path and manoeuvre log
-  (:class:`Event`); CSV/Parquet I/O, resampling, FIR low-pass;
+  (:class:`Event`); CSV/Parquet I/O (irregular logs resampled on request, ``MAX_GAP_S``),
+  resampling, FIR low-pass;
   :func:`read_mdf` for ASAM MDF4 (optional extra ``wmds[mdf]``).
 - :func:`urban_parcours` with :class:`UrbanParams`: synthetic representative urban parcours;
   :func:`scenario_stats`: its statistics summary.
@@ -25,7 +26,7 @@ from wmds.scenario._manoeuvres import (
     straight_acceleration,
     turn_90,
 )
-from wmds.scenario._motion import CHANNELS, Event, VehicleMotion, read_mdf
+from wmds.scenario._motion import CHANNELS, MAX_GAP_S, Event, VehicleMotion, read_mdf
 from wmds.scenario._stats import scenario_stats
 from wmds.scenario._urban import UrbanParams, urban_parcours
 
@@ -33,6 +34,7 @@ __all__ = [
     "CHANNELS",
     "Event",
     "MANOEUVRES",
+    "MAX_GAP_S",
     "SingleTrackParams",
     "TABLE_6_1",
     "UrbanParams",

@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 from wmds._errors import ChannelError, InputFileError, ParameterError
 from wmds._io import check_time_vector, read_table
 from wmds._signals import Signals
+from wmds._validate import increasing
 from wmds.scenario import _filters
 
 #: Channels every motion has, with their units.
@@ -34,6 +35,16 @@ OPTIONAL_CHANNELS: dict[str, str] = {
     "psi_rad": "rad",
 }
 CHANNELS: dict[str, str] = {**REQUIRED_CHANNELS, **OPTIONAL_CHANNELS}
+
+#: Longest time step of a measured log that the readers bridge by linear interpolation, s
+#: [chosen]: twice the 100 ms of the slowest CAN messages and phone logs, so their ordinary
+#: steps pass and a dropped message or a logging pause does not. Over a step h linear
+#: interpolation is off by at most h^2/8 max|x''|: for a 0.5 Hz component 5 % of its amplitude
+#: at h = 0.2 s, 1.2 % at the usual 0.1 s.
+MAX_GAP_S = 0.2
+
+_CSV_GAP_HINT = ("raise max_gap_s (CLI: --max-gap-s) to interpolate across it, or cut the log there "
+                 "and read the parts separately.")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -186,13 +197,20 @@ class VehicleMotion(Signals):
         *,
         sample_rate_hz: float | None = 1000.0,
         cutoff_hz: float | None = None,
+        resample_irregular: bool = False,
+        max_gap_s: float | None = MAX_GAP_S,
     ) -> VehicleMotion:
         """Read a drive from CSV or Parquet.
 
-        The file holds ``t_s`` (s, strictly increasing, uniform step) and the channels
-        ``v_mps, a_x_mps2, a_y_mps2, yaw_rate_radps`` (SI units, body frame ISO 8855); optional
-        channels of :data:`CHANNELS` are kept, other columns ignored. Time is shifted to start
-        at zero.
+        The file holds ``t_s`` (s, strictly increasing) and the channels ``v_mps, a_x_mps2,
+        a_y_mps2, yaw_rate_radps`` (SI units, body frame ISO 8855: ``a_y`` positive to the left,
+        yaw rate positive counter-clockwise seen from above); optional channels of
+        :data:`CHANNELS` are kept, other columns ignored. Time is shifted to start at zero.
+
+        Time must be uniform within 1 % of the median step, or, with ``resample_irregular``,
+        it may be irregular (CAN and phone logs): then every channel is interpolated linearly
+        onto a uniform grid at the median step (the function :func:`read_mdf` uses), no step
+        longer than ``max_gap_s`` allowed. A uniform file reads the same either way.
 
         Parameters
         ----------
@@ -200,21 +218,47 @@ class VehicleMotion(Signals):
             ``.csv`` (header row) or ``.parquet``.
         sample_rate_hz : float or None, Hz
             Rate to resample to (anti-alias FIR low-pass when down-sampling, see
-            :meth:`resample`); ``None`` keeps the file's rate.
+            :meth:`resample`); ``None`` keeps the file's rate (the median step's).
         cutoff_hz : float, Hz, optional
             Zero-phase FIR low-pass applied to all channels after resampling (as measured
             accelerations carry road vibration); see :meth:`lowpass`.
+        resample_irregular : bool
+            Accept irregular time steps and interpolate (default ``False``: refuse them with a
+            message naming this option, so that no log is interpolated without being asked).
+        max_gap_s : float or None, s
+            With ``resample_irregular``: longest step that is bridged, default
+            :data:`MAX_GAP_S` = 0.2 s [chosen]; ``None``: no limit.
 
         Raises
         ------
         InputFileError
-            Unreadable file, missing channel, NaN, ragged rows, non-monotonic or non-uniform time.
+            Unreadable file, missing channel, NaN, ragged rows, non-monotonic time, non-uniform
+            time (without ``resample_irregular``), a step longer than ``max_gap_s``.
         """
         path = Path(path)
         table = read_table(path, required=("t_s", *REQUIRED_CHANNELS), min_rows=2)
         t = table["t_s"]
-        check_time_vector(t, source=f"{path}: column t_s")
+        label = f"{path}: column t_s"
         channels = {n: table[n] for n in CHANNELS if n in table}
+        _filters.check_max_gap(max_gap_s)
+        try:
+            check_time_vector(t, source=label)
+        except InputFileError:
+            increasing(t, name=label, error=InputFileError)  # NaN, too short, not increasing: as before
+            steps = np.diff(t)
+            if not resample_irregular:
+                raise InputFileError(
+                    f"{label}: time steps are irregular ({steps.min():.6g} to {steps.max():.6g} s, median "
+                    f"{np.median(steps):.6g} s); pass resample_irregular=True (CLI: --resample-irregular) to "
+                    "interpolate it linearly onto a uniform grid at the median step"
+                    + ("." if max_gap_s is None else f", bridging steps up to max_gap_s = {max_gap_s:g} s.")
+                ) from None
+            if "psi_rad" in channels:  # unwrap before interpolating across a +-pi jump
+                channels["psi_rad"] = np.unwrap(channels["psi_rad"])
+            grid, channels = _filters.interpolate_to_grid(
+                {n: (t, x) for n, x in channels.items()}, labels={n: ("column t_s", f"column {n}") for n in channels},
+                source=str(path), max_gap_s=max_gap_s, gap_hint=_CSV_GAP_HINT)
+            t = grid
         return _finish(t - t[0], channels, str(path), sample_rate_hz, cutoff_hz)
 
     # ------------------------------------------------------------------ processing
@@ -280,6 +324,7 @@ def read_mdf(
     *,
     sample_rate_hz: float | None = 1000.0,
     cutoff_hz: float | None = None,
+    max_gap_s: float | None = MAX_GAP_S,
 ) -> VehicleMotion:
     """Read a drive from an ASAM MDF4 file (needs the optional extra ``wmds[mdf]``: asammdf).
 
@@ -290,17 +335,23 @@ def read_mdf(
     channel_map : mapping
         wmds channel name (``v_mps``, ``a_x_mps2``, ...) -> MDF channel name, or -> ``(MDF name,
         factor)`` to convert to SI (e.g. ``("VehSpd", 1 / 3.6)`` for km/h). The four required
-        channels must be mapped. All channels are interpolated onto a common raster at the
-        step of the fastest mapped channel.
+        channels must be mapped. All channels are interpolated linearly onto a common raster
+        at the step of the fastest mapped channel (as :meth:`VehicleMotion.read` does with
+        ``resample_irregular=True``).
     sample_rate_hz, cutoff_hz
         As in :meth:`VehicleMotion.read`.
+    max_gap_s : float or None, s
+        Longest time step of a mapped channel that is bridged, default :data:`MAX_GAP_S` =
+        0.2 s [chosen]; ``None``: no limit (a slow channel, e.g. 1 Hz GPS, needs a larger one).
 
     Raises
     ------
     InputFileError
-        asammdf missing, unreadable file, a mapped channel not in the file, NaNs.
+        asammdf missing, unreadable file, a mapped channel not in the file, NaNs, a step longer
+        than ``max_gap_s``.
     """
     path = Path(path)
+    _filters.check_max_gap(max_gap_s)
     missing = [c for c in REQUIRED_CHANNELS if c not in channel_map]
     unknown = [c for c in channel_map if c not in CHANNELS]
     if missing or unknown:
@@ -328,17 +379,10 @@ def read_mdf(
     except Exception as exc:  # asammdf raises many types (MdfException, KeyError, OSError)
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise InputFileError(f"{path}: cannot read the MDF channels ({first}); check channel_map.") from None
-    t0 = max(ts[0] for ts, _ in signals.values())
-    t1 = min(ts[-1] for ts, _ in signals.values())
-    step = min(float(np.median(np.diff(ts))) for ts, _ in signals.values())
-    if not (t1 > t0 and step > 0):
-        raise InputFileError(f"{path}: the mapped channels do not overlap in time.")
-    t = t0 + np.arange(int(np.floor((t1 - t0) / step)) + 1) * step
-    channels = {}
-    for name, (ts, xs) in signals.items():
-        if np.any(np.diff(ts) <= 0):
-            raise InputFileError(f"{path}: time of channel {spec[name][0]} does not increase strictly.")
-        if not np.all(np.isfinite(xs)):
-            raise InputFileError(f"{path}: channel {spec[name][0]} holds NaN or infinite values.")
-        channels[name] = np.interp(t, ts, xs)
+    if "psi_rad" in signals and np.all(np.isfinite(signals["psi_rad"][1])):  # unwrap before interpolating
+        signals["psi_rad"] = (signals["psi_rad"][0], np.unwrap(signals["psi_rad"][1]))
+    labels = {n: (f"time of channel {spec[n][0]}", f"channel {spec[n][0]}") for n in signals}
+    t, channels = _filters.interpolate_to_grid(
+        signals, labels=labels, source=str(path), max_gap_s=max_gap_s,
+        gap_hint="pass a larger max_gap_s to read_mdf to interpolate across it, or cut the log there.")
     return _finish(t - t[0], channels, str(path), sample_rate_hz, cutoff_hz)

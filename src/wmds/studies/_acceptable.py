@@ -274,10 +274,12 @@ def hexapod_response(model: HexapodVerticalModel, exc: FloorExcitation, roughnes
 
 def running_total_vibration(res, *, tau_s: float = 1.0) -> np.ndarray:
     """a_v(t), m/s^2: the running total vibration value at the head of a VerticalResult (or of a
-    HexapodVerticalResult: the top plate's rotations): z with Wk, pitch and roll with We and the
-    factors 0.40 and 0.63 m/rad (ISO 2631-1)."""
+    HexapodVerticalResult: the top plate's rotations), ISO 2631-1: z with Wk; x and y with Wd --
+    the horizontal acceleration at the head from the body's rotation about the centre of gravity
+    and the gravity component of its tilt (:func:`wmds.vertical.head_acceleration`), direct
+    disturbances as in the thesis; pitch and roll with We and the factors 0.40 and 0.63 m/rad."""
     top = "top_pitch_acc_radps2" in res.names  # the hexapod model: the head rides on the top plate
-    ev = evaluate_vibration(res.t_s, {"z": res["head_a_z_mps2"],
+    ev = evaluate_vibration(res.t_s, {"x": res["head_a_x_mps2"], "y": res["head_a_y_mps2"], "z": res["head_a_z_mps2"],
                                       "pitch": res["top_pitch_acc_radps2" if top else "pitch_acc_radps2"],
                                       "roll": res["top_roll_acc_radps2" if top else "roll_acc_radps2"]}, tau_s=tau_s)
     return np.asarray(ev.running_total_vibration_value_mps2)

@@ -721,18 +721,34 @@ def rolling_vertical_force(c1, c2, rho, static_load, static_deflection, damping,
                            delta, delta_dot):  # pragma: no cover - jitted
     """Vertical force of a rolling tyre, N (``_vertical.VerticalCharacteristic``'s rolling law).
 
-    F = F_s + rho [F(d_s + delta) - F(d_s)] + d delta_dot with the static law
-    F(x) = c1 x^2 + c2 x, continued below x = 0 by its tangent c2 x (the quadratic would turn up
-    again there); ``delta`` is the additional deflection from the static point, m. With
-    ``contact_loss`` (non-zero) the force is clipped at zero: the tyre cannot pull. With rho < 1
-    the rolling force reaches zero only at a total deflection below zero,
-    -(1 - rho) F_s / (rho c2): the rolling characteristic is the reduced-stiffness law about the
-    static point, not the static law itself.
+    ``delta`` is the additional deflection from the static point (m), d = d_s + delta the
+    geometric one, F(x) = c1 x^2 + c2 x the static law.
+
+    - d >= d_s (loaded beyond the operating point): F_s + rho [F(d) - F(d_s)];
+    - 0 < d < d_s (unloading): the quadratic a d^2 + b d through the origin with the rolling law's
+      value F_s and slope k_r = rho F'(d_s) at d_s: a = (k_r d_s - F_s) / d_s^2,
+      b = 2 F_s / d_s - k_r (the static law itself for rho = 1; monotone for every rho in (0, 1]);
+    - d <= 0: no deflection, no force with ``contact_loss``; without it the tangent b d.
+
+    plus the damping d delta_dot; with ``contact_loss`` (non-zero) the force never pulls. Contact
+    thus ends where the geometric deflection ends, and the rolling stiffness at the operating point
+    is rho F'(d_s).
     """
     ds = static_deflection
     d_tot = ds + delta
-    f_tot = c1 * d_tot * d_tot + c2 * d_tot if d_tot > 0.0 else c2 * d_tot
-    f = static_load + rho * (f_tot - (c1 * ds * ds + c2 * ds)) + damping * delta_dot
+    if d_tot >= ds:
+        f = static_load + rho * (c1 * (d_tot * d_tot - ds * ds) + c2 * (d_tot - ds))
+    else:
+        k_r = rho * (2.0 * c1 * ds + c2)
+        b = 2.0 * static_load / ds - k_r
+        if d_tot > 0.0:
+            a = (k_r * ds - static_load) / (ds * ds)
+            f = a * d_tot * d_tot + b * d_tot
+        elif contact_loss != 0.0:
+            return 0.0
+        else:
+            f = b * d_tot
+    f += damping * delta_dot
     if contact_loss != 0.0 and f < 0.0:
         return 0.0
     return f

@@ -5,12 +5,19 @@ The one home of this physics (05-vertical.md): the static (shaker) characteristi
     F(d) = c1 d^2 + c2 d        (d >= 0; continued by its tangent at zero, c2 d, below),
 
 its inverse (the deflection that carries a load), its slope, and the rolling characteristic about
-the static operating point (deflection d_s under the static load F_s):
+the static operating point (deflection d_s under the static load F_s), with the rolling factor
+rho on the static stiffness and d = d_s + Delta:
 
-    F_roll(Delta) = F_s + rho [F(d_s + Delta) - F(d_s)]       (plus damping d dDelta/dt),
+    F_roll = F_s + rho [F(d) - F(d_s)]          for d >= d_s (loaded beyond the operating point),
+    F_roll = a d^2 + b d                        for 0 < d < d_s (unloading),
+    F_roll = 0                                  for d <= 0 (contact lost),
 
-with the rolling factor rho on the static stiffness. The vertical model's kernel evaluates the
-rolling law with :func:`wmds.tyre.rolling_vertical_force` (numba); everything else uses
+where the unloading quadratic passes through the origin with the rolling law's value F_s and slope
+k_r = rho F'(d_s) at d_s: a = (k_r d_s - F_s) / d_s^2, b = 2 F_s / d_s - k_r. So the rolling
+stiffness at the operating point is rho F'(d_s), contact ends where the geometric deflection ends,
+the law is C^1 and monotone, and it is the static law itself for rho = 1 (plus damping
+d dDelta/dt, never pulling). The vertical model's kernel evaluates it with
+:func:`wmds.tyre.rolling_vertical_force` (numba); everything else uses
 :class:`VerticalCharacteristic`.
 """
 
@@ -94,17 +101,31 @@ class VerticalCharacteristic:
 
     def rolling_deflection_m(self, load_n: ArrayLike, static_load_n: float) -> np.ndarray:
         """Additional deflection Delta (from the static point of ``static_load_n``) at which the
-        rolling law carries ``load_n`` (the inverse of the rolling law without damping), m.
-
-        The static law is continued by its tangent c2 d below zero deflection, as in the kernel.
+        rolling law carries ``load_n`` (its inverse without damping), m. Loads at or below zero
+        give the deflection where contact ends, -d_s.
         """
         ds = self.deflection_m(static_load_n)
-        f_static = self.c1_npm2 * ds * ds + self.c2_npm * ds
-        target = f_static + (np.asarray(load_n, float) - static_load_n) / self.rolling_factor
-        c1, c2 = self.c1_npm2, self.c2_npm
+        load = np.asarray(load_n, float)
+        c1, c2, rho = self.c1_npm2, self.c2_npm, self.rolling_factor
+        # loaded: F_s + rho [F(d) - F(d_s)] = load, the static law's inverse at the shifted target
+        target = c1 * ds * ds + c2 * ds + (load - static_load_n) / rho
         if c1 > 0.0:
-            root = (-c2 + np.sqrt(np.maximum(c2 * c2 + 4.0 * c1 * target, 0.0))) / (2.0 * c1)
-            d_tot = np.where(target >= 0.0, root, target / c2)
+            up = 2.0 * target / (c2 + np.sqrt(np.maximum(c2 * c2 + 4.0 * c1 * target, 0.0)))
         else:
-            d_tot = target / c2
-        return d_tot - ds
+            up = target / c2
+        # unloading: a d^2 + b d = load, the root in (0, d_s) (stable form; a may have either sign)
+        k_r = rho * (2.0 * c1 * ds + c2)
+        a, b = (k_r * ds - static_load_n) / (ds * ds), 2.0 * static_load_n / ds - k_r
+        pos = np.maximum(load, 0.0)
+        down = 2.0 * pos / (b + np.sqrt(np.maximum(b * b + 4.0 * a * pos, 0.0)))
+        return np.where(load >= static_load_n, up, down) - ds
+
+    def rolling_force_n(self, delta_m: ArrayLike, static_load_n: float) -> np.ndarray:
+        """The rolling law (module docstring) without damping at the additional deflection
+        ``delta_m`` from the static point of ``static_load_n``, N (zero without contact)."""
+        from wmds.tyre._kernels import rolling_vertical_force
+
+        ds = self.deflection_m(static_load_n)
+        f = np.vectorize(lambda x: rolling_vertical_force(self.c1_npm2, self.c2_npm, self.rolling_factor,
+                                                          float(static_load_n), ds, 0.0, 1.0, float(x), 0.0))
+        return np.asarray(f(np.asarray(delta_m, float)), float)

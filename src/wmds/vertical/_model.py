@@ -285,16 +285,15 @@ class VerticalParams:
         return float(z.real), float(z.imag / w)
 
     def linearised(self) -> VerticalParams:
-        """The linear tyre: the static characteristic replaced by its tangent at the static load
-        (``c1 = 0``, ``c2 = 2 c1 delta_s + c2``), contact never lost. Same rolling stiffness,
-        damping and modes, and the same forces for small deflections (its own
-        ``static_deflection_m``, F_s over the tangent stiffness, differs from the solid tyre's
-        but cancels out of the forces); its response is exactly proportional to the floor."""
+        """The linear tyre: a linear spring with the rolling stiffness at the static load
+        (``c1 = 0``, ``c2 = rho (2 c1 delta_s + c2)``, ``rolling_factor = 1``), contact never lost.
+        Same rolling stiffness, damping and modes, and the same forces for small deflections (its
+        own ``static_deflection_m``, F_s over that stiffness, differs from the solid tyre's but
+        cancels out of the forces); its response is exactly proportional to the floor."""
         if self.ring is not None:  # the rings' residual law replaced by its tangent
             return replace(self, contact_loss=False, ring=replace(self.ring, tyre=_linear_ring(self.ring,
                                                                                              self.static_load_n)))
-        k_static = self.characteristic.stiffness_npm(self.static_load_n)
-        return replace(self, c1_npm2=0.0, c2_npm=k_static, contact_loss=False)
+        return replace(self, c1_npm2=0.0, c2_npm=self.rolling_stiffness_npm, rolling_factor=1.0, contact_loss=False)
 
     def as_array(self) -> NDArray[np.float64]:
         """Flat parameter array of the kernel (layout ``_kernels.PAR``)."""
