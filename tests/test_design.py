@@ -90,7 +90,8 @@ def test_tipping_limit_is_where_a_wheel_load_reaches_zero(name):
 
 
 def test_morpheus_vd2019_tyre_reproduces_the_thesis_stiffness_and_frequency():
-    """05-vertical.md: 1300 N/mm linearised at the static load; ~9.7-9.9 Hz static heave."""
+    """05-vertical.md: 1300 N/mm linearised at the static load and a 9.7 Hz static heave (the
+    1050 kg configuration reconciles the two; issue 15)."""
     d = load_design("morpheus-vd2019")
     t = d.wheel_unit.tyre
     load = d.platform.mass_kg * G / 3
@@ -98,7 +99,7 @@ def test_morpheus_vd2019_tyre_reproduces_the_thesis_stiffness_and_frequency():
     k = ch.stiffness_npm(load)
     assert k == pytest.approx(1.3e6, rel=0.01)
     f = math.sqrt(k / (d.platform.mass_kg / 3)) / (2 * math.pi)
-    assert 9.6 < f < 10.0
+    assert f == pytest.approx(9.7, rel=0.002)
     # the static characteristic reproduces the load at the static deflection
     assert ch.force_n(ch.deflection_m(load)) == pytest.approx(load)
 

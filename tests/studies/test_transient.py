@@ -75,10 +75,10 @@ def test_ramp_response_is_the_analytic_second_order_one():
 
 
 def test_morpheus_step_agrees_with_the_hand_calculation():
-    """docs/vertical.md: 2 m/s^2 in 50 ms, theta_s = m a h / (k sum x^2) = 0.66 mrad, w = 63.5
-    rad/s: the body's rotational acceleration during the ramp is about (theta_s / T) w = 0.84
-    rad/s^2, at most twice that with |sin(w T / 2)| after it (undamped): the computed peak lies in
-    between and is about ten times the 6 deg/s^2 threshold, as the thesis's rough estimate says."""
+    """docs/vertical.md: 2 m/s^2 in 50 ms, theta_s = m a h / (k sum x^2) = 0.67 mrad, w = 63.0
+    rad/s: the body's rotational acceleration during the ramp is about (theta_s / T) w, at most
+    twice that with |sin(w T / 2)| after it (undamped): the computed peak lies in between and is
+    about ten times the 6 deg/s^2 threshold, as the thesis's rough estimate says."""
     res = transient_disturbances(DESIGN, tyre="solid", acceleration_mps2=2.0, rise_time_s=0.05)
     vp = vertical_params(DESIGN, "solid").linearised()
     w, _ = _pitch_mode(vp)
