@@ -211,7 +211,20 @@ def test_run_writes_report_and_summary(capsys, tmp_path):
                                       and lat["worst_iaclgain_s"] <= lat["verdict"]["iaclgain_limit_s"])
     # the typed summary's to_dict() (what --json prints) keeps the keys of summary.json before it
     assert set(summary) == {"wmds_version", "design", "floor", "depth_gauge_relation", "horizontal", "vertical", "hexapod",
-                            "tyres", "energy", "latency", "perception", "elapsed_s"}
+                            "tyres", "energy", "latency", "perception", "verdicts", "elapsed_s"}
+    v = summary["verdicts"]
+    crit = ("floor", "tracking", "friction", "vertical", "vertical_with_control", "transient", "steering", "energy",
+            "latency_upper", "latency_lower")
+    assert [d["criterion"] for d in v["details"]] == list(crit)
+    assert all(v[c] is d["passed"] for c, d in zip(crit, v["details"]))
+    assert v["all_passed"] == all(v[c] for c in crit)
+    # each verdict is the section's own: the same numbers decide it
+    assert v["floor"] == (ver["share_above_threshold"] == 0.0)
+    assert v["vertical"] == acc["asphalt"]["acceptable"] and v["transient"] == acc["transient_ok"]
+    assert v["energy"] == (en["run_time_h"] is None or en["run_time_h"] >= en["session_h"])
+    assert v["latency_upper"] == lat["verdict"]["pass"] and v["latency_lower"] == lat["verdict"]["lower_limit"]["pass"]
+    assert v["friction"] == (hor["beyond_friction_s"] == 0.0 and hor["lift_off_s"] == 0.0)
+    assert "Verdicts" in html and html.index("Verdicts") < html.index("Driving surface")
     ty = summary["tyres"]
     solid, pneumatic = ty["tyres"]
     assert (solid["tyre"], pneumatic["tyre"]) == ("solid", "pneumatic")

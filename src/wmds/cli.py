@@ -28,6 +28,22 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+
+def _version(value: bool) -> None:
+    if value:
+        from wmds import __version__
+
+        out.print(f"wmds {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                                help="Print the version and exit.")] = False) -> None:
+    """Virtual prototype of a wheeled mobile driving simulator (WMDS)."""
+
+
 design_app = typer.Typer(help="Simulator designs: list, show and check.", no_args_is_help=True)
 surface_app = typer.Typer(help="Driving surfaces (ISO 8608): generate, analyze, depth gauge.",
                           no_args_is_help=True)
@@ -120,6 +136,14 @@ def run(
         f"  latency: worst case {lat.worst_case}, IACL_50% {_ms_or_not_reached(lat.worst_iacl50_s)}, IACL_gain "
         f"{_ms_or_not_reached(lat.worst_iaclgain_s)}: " + ("passed" if lat.verdict.passed else "FAILED")
     )
+    from rich.table import Table
+
+    tab = Table(title="verdicts (details in the report's first section)")
+    for col in ("criterion", "verdict", "found", "against"):
+        tab.add_column(col)
+    for r in summary.verdicts.details:
+        tab.add_row(r.criterion.replace("_", " "), "[green]PASS[/]" if r.passed else "[bold red]FAIL[/]", r.value, r.limit)
+    out.print(tab)
     out.print(f"  done in {summary.elapsed_s:.1f} s")
 
 

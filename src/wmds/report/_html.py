@@ -62,6 +62,12 @@ nav ul{columns:2}
 """
 
 
+def _code_spans(text: str) -> str:
+    """``a `b` c`` -> ``a <code>b</code> c`` (in escaped text)."""
+    parts = text.split("`")
+    return "".join(p if i % 2 == 0 else f"<code>{p}</code>" for i, p in enumerate(parts)) if len(parts) % 2 else text
+
+
 def render_html(title: str, sections: list[Section], meta: dict[str, str]) -> str:
     """The whole report as one HTML string (figures inline, no external files)."""
     esc = html.escape
@@ -75,8 +81,8 @@ def render_html(title: str, sections: list[Section], meta: dict[str, str]) -> st
     ]
     for i, sec in enumerate(sections):
         parts.append(f"<h2 id='s{i}'>{esc(sec.title)}</h2>")
-        if sec.verdict:
-            parts.append(f"<p class='verdict'>{esc(sec.verdict)}</p>")
+        if sec.verdict:  # plain text; `...` becomes code
+            parts.append("<p class='verdict'>" + _code_spans(esc(sec.verdict)) + "</p>")
         parts.extend(f"<p>{p}</p>" for p in sec.paragraphs)  # paragraphs are trusted HTML
         for tab in sec.tables:
             head = "".join(f"<th>{esc(h)}</th>" for h in tab.header)

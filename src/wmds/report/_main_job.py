@@ -27,6 +27,8 @@ from wmds.report._summary import (
     MainJobSummary,
     MainJobTyre,
     MainJobTyres,
+    MainJobVerdict,
+    MainJobVerdicts,
     MainJobVertical,
 )
 from wmds.scenario import scenario_stats, urban_parcours
@@ -568,7 +570,7 @@ def _energy_section(design: Design, run) -> tuple[Section, MainJobEnergy]:
         + (f"{rt:.2f} h" if rt is not None else "longer than the drive shows")
         + f" against the {SESSION_H_DEFAULT:g} h session of the energy criterion: "
         + ("passed." if rt is None or rt >= SESSION_H_DEFAULT else "FAILED.")
-        + " The criterion proper is for unscaled driving over an hour: <code>wmds energy --scale 1 --minutes 60</code>."
+        + " The criterion proper is for unscaled driving over an hour: `wmds energy --scale 1 --minutes 60`."
     )
     rows = [[name, f"{value:.3f}"] for name, value in by.items()]
     rows += [["recuperated", f"{s['recuperated_kwh']:.3f}"], ["losses", f"{s['losses_kwh']:.3f}"],
@@ -757,6 +759,73 @@ def _tyre_section(design: Design, motion, run, seed: int) -> tuple[Section, Main
     return sec, data
 
 
+def _verdicts(design: Design, hor, ver, hexa, en, lat) -> MainJobVerdicts:
+    """One verdict per criterion from the sections' data (:class:`MainJobVerdicts`)."""
+    acc = ver.acceptable
+    asphalt = acc.asphalt.roughness_coefficient_m3
+    viol = {k: v["count"] if isinstance(v, dict) else getattr(v, "count", 0)
+            for k, v in dict(hor.threshold_violations).items()}
+    t90 = design.wheel_unit.steering.step_90deg_time_s
+    lower = lat.verdict.lower_limit
+    rows = [
+        MainJobVerdict("floor", ver.share_above_threshold == 0.0,
+                       f"a_v above the threshold {ver.share_above_threshold:.0%} of the time on the default floor",
+                       f"{ver.threshold_mps2:g} m/s², never"),
+        MainJobVerdict("tracking", not hor.left_driving_area and not any(viol.values()),
+                       ("left the driving area" if hor.left_driving_area else "inside the driving area") + ", "
+                       + (", ".join(f"{k.replace('_', ' ')} above its threshold {n} times" for k, n in viol.items() if n)
+                          or "cueing below its thresholds"),
+                       "inside the area, none"),
+        MainJobVerdict("friction", hor.beyond_friction_s == 0.0 and hor.lift_off_s == 0.0,
+                       f"{hor.beyond_friction_s:.3g} s beyond friction, {hor.lift_off_s:.3g} s with a wheel lifted",
+                       "0 s"),
+        MainJobVerdict("vertical", bool(acc.asphalt.acceptable),
+                       f"acceptable floor {acc.roughness_coefficient_m3 * 1e6:.3g} cm³ (s = {acc.scale:g}, 0 %)",
+                       f"asphalt, {asphalt * 1e6:.3g} cm³"),
+        MainJobVerdict("vertical_with_control",
+                       bool(hexa.acceptable_roughness_with_control_m3 >= asphalt and bool(hexa.hexapod_within_limits)),
+                       f"{hexa.acceptable_roughness_with_control_m3 * 1e6:.3g} cm³ with {hexa.acceptable_control}, hexapod "
+                       + ("within" if hexa.hexapod_within_limits else "beyond") + " its limits",
+                       f"asphalt, {asphalt * 1e6:.3g} cm³"),
+        MainJobVerdict("transient", bool(acc.transient_ok),
+                       "largest imperceptible acceleration step "
+                       + ("not computed" if acc.transient_max_horizontal_accel_mps2 is None else
+                          f"{acc.transient_max_horizontal_accel_mps2:.2g} m/s² (50 ms rise)"),
+                       "a 2 m/s² step and the drive below the thresholds"),
+        MainJobVerdict("steering", lat.steer_90deg_step_s <= t90 + 1e-12,
+                       f"90° step {lat.steer_90deg_step_s * 1e3:.0f} ms", f"{t90 * 1e3:g} ms"),
+        MainJobVerdict("energy", en.run_time_h is None or en.run_time_h >= en.session_h,
+                       "run time " + ("beyond the drive" if en.run_time_h is None else f"{en.run_time_h:.2f} h")
+                       + f" at s = {en.scale:g}", f"{en.session_h:g} h"),
+        MainJobVerdict("latency_upper", bool(lat.verdict.passed),
+                       "worst IACL_50% " + ("not reached" if lat.worst_iacl50_s is None else
+                                            f"{lat.worst_iacl50_s * 1e3:.0f} ms")
+                       + ", IACL_gain " + ("not reached" if lat.worst_iaclgain_s is None else
+                                           f"{lat.worst_iaclgain_s * 1e3:.0f} ms") + f" (case {lat.worst_case})",
+                       f"{lat.verdict.iacl50_limit_s * 1e3:.0f} ms, {lat.verdict.iaclgain_limit_s * 1e3:.0f} ms"),
+        MainJobVerdict("latency_lower", bool(lower.passed),
+                       "no cue measured" if lower.fastest_iaclgain_s is None else
+                       f"fastest cue {lower.fastest_iaclgain_s * 1e3:.1f} ms (case {lower.fastest_case})",
+                       f"not before the visual latency, {lower.visual_latency_s * 1e3:.0f} ms"),
+    ]
+    flags = {r.criterion: r.passed for r in rows}
+    return MainJobVerdicts(**flags, all_passed=all(flags.values()), details=tuple(rows))
+
+
+def _verdict_section(v: MainJobVerdicts) -> Section:
+    failed = [r.criterion for r in v.details if not r.passed]
+    return Section(
+        "Verdicts",
+        verdict=("Every criterion passed." if not failed else
+                 f"{len(failed)} of {len(v.details)} criteria failed: {', '.join(failed)}."),
+        paragraphs=["Each criterion is explained in its section below; <code>summary.json</code> has them under "
+                    "<code>verdicts</code>."],
+        tables=[Table("Verdicts", ["criterion", "verdict", "found", "against"],
+                      [[r.criterion.replace("_", " "), "PASS" if r.passed else "FAIL", r.value, r.limit]
+                       for r in v.details])],
+    )
+
+
 def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progress: bool = True) -> MainJobSummary:
     """Run the main job and write ``report.html`` and ``summary.json`` into ``out_dir``.
 
@@ -803,7 +872,9 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         bar.update(task, advance=1, description="wmds run: perception")
         perc_sec, perc_data = _perception_section(design)
         bar.update(task, advance=1, description="wmds run: report")
-        sections = [_design_section(design), floor_sec, hor_sec, ver_sec, hex_sec, tyre_sec, en_sec, lat_sec, perc_sec]
+        verdicts = _verdicts(design, hor_data, ver_data, hex_data, en_data, lat_data)
+        sections = [_verdict_section(verdicts), _design_section(design), floor_sec, hor_sec, ver_sec, hex_sec, tyre_sec,
+                    en_sec, lat_sec, perc_sec]
         write_report(out_dir / "report.html", f"wmds report: {design.name}", sections,
                      {"wmds": __version__, "design": design.name, "floor seed": str(seed)})
         summary = MainJobSummary(
@@ -819,6 +890,7 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
             energy=en_data,
             latency=lat_data,
             perception=perc_data,
+            verdicts=verdicts,
             elapsed_s=time.perf_counter() - t0,
         )
         atomic_write_text(out_dir / "summary.json",

@@ -437,6 +437,71 @@ class MainJobTyres(Result):
 
 
 @dataclass(frozen=True)
+class MainJobVerdict(Result):
+    """One criterion of the main job.
+
+    Attributes
+    ----------
+    criterion : str
+        Its key in :class:`MainJobVerdicts`.
+    passed : bool
+    value, limit : str
+        What was found and what it was held against, in words with units.
+    """
+
+    criterion: str
+    passed: bool
+    value: str
+    limit: str
+
+
+@dataclass(frozen=True)
+class MainJobVerdicts(Result):
+    """Every verdict of the main job, one boolean per criterion (``summary.json``'s ``verdicts``).
+
+    Attributes
+    ----------
+    floor : bool
+        The default floor's vibration at the driver's head stays below the threshold all the time.
+    tracking : bool
+        The motion cueing keeps tilt rate, tilt acceleration and washout below their thresholds,
+        and the platform stays inside its driving area.
+    friction : bool
+        No wheel needs more than its friction or lifts off.
+    vertical : bool
+        Asphalt (2 mm depth gauge over 4 m) is an acceptable floor, the hexapod locked.
+    vertical_with_control : bool
+        The same with the report's hexapod control, the hexapod within its limits.
+    transient : bool
+        Transient horizontal-dynamic disturbances below their thresholds.
+    steering : bool
+        The 90 deg steering step within its required time.
+    energy : bool
+        The accumulator lasts the session length.
+    latency_upper : bool
+        IACL_50% and IACL_gain within their limits in every case.
+    latency_lower : bool
+        No cue leads the visual latency.
+    all_passed : bool
+    details : tuple of MainJobVerdict
+        The same with values and limits, in report order.
+    """
+
+    floor: bool
+    tracking: bool
+    friction: bool
+    vertical: bool
+    vertical_with_control: bool
+    transient: bool
+    steering: bool
+    energy: bool
+    latency_upper: bool
+    latency_lower: bool
+    all_passed: bool
+    details: tuple[MainJobVerdict, ...]
+
+
+@dataclass(frozen=True)
 class MainJobSummary(Result):
     """Result of :func:`wmds.report.run_main_job`; ``to_dict()`` is ``summary.json``.
 
@@ -454,6 +519,8 @@ class MainJobSummary(Result):
     energy : MainJobEnergy
     latency : MainJobLatency
     perception : MainJobPerception
+    verdicts : MainJobVerdicts
+        Every verdict, one boolean per criterion.
     elapsed_s : float, s
         Wall time of the job.
     """
@@ -469,4 +536,5 @@ class MainJobSummary(Result):
     energy: MainJobEnergy
     latency: MainJobLatency
     perception: MainJobPerception
+    verdicts: MainJobVerdicts
     elapsed_s: float
