@@ -44,7 +44,7 @@ ROOT = _package_root()
 # atomic I/O, named signals, typed results, validation, the stepped-model contract, geometry, and
 # the named layouts of kernel arrays, sampled linear systems). Any other top-level private module is private to the top
 # level; add it here when it is meant to be shared.
-SHARED = ("_errors", "_io", "_signals", "_results", "_validate", "_model", "_geometry", "_layout", "_lti")
+SHARED = ("_errors", "_io", "_signals", "_results", "_validate", "_model", "_geometry", "_layout", "_lti", "_progress")
 
 # The signal chain, most upstream layer first. A package may import any package of an earlier
 # layer; within a layer only the edges in ALLOWED_SAME_LAYER. Layer 0 is the foundation: the root

@@ -33,3 +33,25 @@ def test_version(capsys):
 
     assert main(["--version"]) == 0
     assert capsys.readouterr().out.strip() == f"wmds {__version__}"
+
+
+def test_progress_without_a_terminal_writes_log_lines():
+    """Output to a file or a CI log: one line per new step (a rich bar would print nothing there),
+    not one per update, a final line, and nothing when disabled."""
+    import io
+
+    from wmds._progress import StudyProgress
+
+    buf = io.StringIO()
+    with StudyProgress("study", stream=buf) as p:
+        p.update("step one", 0.25)
+        p.update("step one", 0.3)
+        p.update("step two", 0.5)
+    lines = buf.getvalue().splitlines()
+    assert len(lines) == 4
+    assert lines[0].endswith("] study") and "25 %" in lines[1] and lines[1].endswith("step one")
+    assert lines[2].endswith("step two") and lines[3].endswith("study: done") and "100 %" in lines[3]
+    quiet = io.StringIO()
+    with StudyProgress("study", stream=quiet, enabled=False) as p:
+        p.update("step", 0.5)
+    assert quiet.getvalue() == ""

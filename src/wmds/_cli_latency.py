@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, err, out, print_json
+from wmds._cli_common import JsonOpt, out, print_json
 
 
 def _ms(x: float | None) -> str:
@@ -33,19 +33,17 @@ def register(app: typer.Typer) -> None:
         the worst case, the verdict against the limits and the comparison with passenger cars."""
         import json
 
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+        from wmds._progress import StudyProgress
 
         from wmds._io import atomic_write_text, json_default
         from wmds.design import load_design
         from wmds.latency import latency_study
 
         d = load_design(design)
-        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      console=err, disable=as_json, transient=True) as bar:
-            task = bar.add_task("latency", total=None)
+        with StudyProgress("latency", enabled=not as_json) as bar:
 
             def step(done: int, total: int, label: str) -> None:
-                bar.update(task, completed=done, total=total, description=f"latency: {label}")
+                bar.update(f"latency: {label} ({done}/{total})", done / total if total else None)
 
             result = latency_study(d, quick=quick, progress=step)
         data = result.to_dict()

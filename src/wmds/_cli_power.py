@@ -74,7 +74,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Energy study: power per consumer, energy per hour, state of charge, run time and the
         energy criterion (a session of --session-h hours)."""
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+        from wmds._progress import StudyProgress
 
         from wmds import scenario
         from wmds.design import load_design
@@ -91,19 +91,17 @@ def register(app: typer.Typer) -> None:
         if scenario_src == "urban":
             if not (0 < minutes <= 600):
                 raise ParameterError(f"--minutes {minutes}: must be in (0, 600]")
-        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      console=err, disable=as_json, transient=True) as bar:
-            task = bar.add_task("scenario", total=3)
+        with StudyProgress("energy study: scenario", enabled=not as_json) as bar:
             if scenario_src == "urban":
                 motion = scenario.urban_parcours(minutes, seed=seed)
             else:
                 motion = scenario.VehicleMotion.read(scenario_src, sample_rate_hz=1000.0,
                                                      resample_irregular=resample_irregular, max_gap_s=max_gap_s)
-            bar.update(task, completed=1, description="motion cueing + platform")
+            bar.update("energy study: motion cueing + platform", 1 / 3)
 
             def step(done: int, total: int, label: str) -> None:
                 nxt = {"motion cueing + platform": "energy", "energy": "done"}.get(label, label)
-                bar.update(task, completed=1 + done, description=nxt)
+                bar.update(f"energy study: {nxt}", (1 + done) / 3)
 
             study = energy_study(d, motion, scale=scale, session_h=session_h, progress=step)
         summary = study.summary

@@ -8,7 +8,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, err, out, print_json
+from wmds._cli_common import JsonOpt, out, print_json
 from wmds._errors import ParameterError
 
 
@@ -57,7 +57,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Scaling study: platform |a| and |v| (max, q90, mean), power and energy versus s, with
         power-law fits Q(s) = Q(1) s^p."""
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+        from wmds._progress import StudyProgress
 
         from wmds.design import load_design
         from wmds.report import write_scaling_figure
@@ -80,12 +80,10 @@ def register(app: typer.Typer) -> None:
                                          "rename one of the files")
                 motions[name] = VehicleMotion.read(path, sample_rate_hz=1000.0, resample_irregular=resample_irregular,
                                                    max_gap_s=max_gap_s)
-        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                      TimeElapsedColumn(), console=err, disable=as_json, transient=True) as bar:
-            task = bar.add_task("scaling study", total=None)
+        with StudyProgress("scaling study", enabled=not as_json) as bar:
 
             def step(done: int, total: int, label: str) -> None:
-                bar.update(task, completed=done, total=total, description=f"scaling study: {label}")
+                bar.update(f"scaling study: {label} ({done}/{total})", done / total if total else None)
 
             result = scaling_study(d, scales=scale_list, minutes=minutes, seeds=seeds, motions=motions,
                                    out_dir=out_dir, progress=step)

@@ -105,7 +105,6 @@ def register(vertical_app: typer.Typer) -> None:
     ) -> None:
         """Solid against pneumatic tyres as the vertical-dynamics thesis compares them: acceptable
         floors over scaling and exceedance, Weber ratios, static tilt, weighted PSDs, control."""
-        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
         from wmds.design import load_design
         from wmds.studies import tyre_comparison
@@ -118,14 +117,10 @@ def register(vertical_app: typer.Typer) -> None:
                       scenario_seed=scenario_seed)
         if out_dir is not None:
             _check_out(out_dir)
-        with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
-                      disable=as_json, transient=True) as bar:
-            task = bar.add_task("tyre comparison", total=1.0)
+        from wmds._progress import StudyProgress
 
-            def progress(description: str, fraction: float) -> None:
-                bar.update(task, description=description, completed=fraction)
-
-            res = tyre_comparison(d, out_dir=out_dir, progress=progress, **kwargs)
+        with StudyProgress("tyre comparison", enabled=not as_json) as bar:
+            res = tyre_comparison(d, out_dir=out_dir, progress=bar.update, **kwargs)
         data = res.to_dict()
         if out_dir is not None:
             _write_outputs(res, data, out_dir)

@@ -674,22 +674,16 @@ def acceptable_surface_cmd(
     as_json: JsonOpt = False,
 ) -> None:
     """The roughest floor whose vibration the driver does not perceive (05-vertical.md)."""
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
     from wmds._io import atomic_path
+    from wmds._progress import StudyProgress
     from wmds.design import load_design
     from wmds.studies import AcceptableSurfaceParams, acceptable_surface, acceptable_surface_grid
 
     d = load_design(design)
     params = AcceptableSurfaceParams(tyre=tyre, control=control)
     exceedances = parse_floats(exceed, "--exceed") if not grid else [0.0, 0.1, 0.5]
-    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
-                  disable=as_json, transient=True) as bar:
-        task = bar.add_task("acceptable surface", total=1.0)
-
-        def progress(description: str, fraction: float) -> None:
-            bar.update(task, description=description, completed=fraction)
-
+    with StudyProgress("acceptable surface", enabled=not as_json) as bar:
+        progress = bar.update
         if grid:
             result = acceptable_surface_grid(d, scales=parse_floats(scales, "--scales"), exceedances=exceedances,
                                              minutes=minutes, seeds=seeds, scenario_seed=scenario_seed,

@@ -217,7 +217,9 @@ def test_cli_json_keys_and_files(tmp_path, capsys):
 def test_cli_urban_text_output(capsys):
     code, out, err = _cli(capsys, "scaling", "--minutes", "0.5", "--seeds", "1", "--scales", "0.5,1")
     assert code == 0, err
-    assert "accel_max" in out and "urban-seed0" not in err
+    assert "accel_max" in out
+    # not a terminal: progress as log lines on stderr, never on stdout (issue 16)
+    assert "scaling study: done" in err and "urban-seed0" not in out
 
 
 @pytest.mark.parametrize("args, words", [

@@ -8,10 +8,10 @@ import time
 from pathlib import Path
 
 import numpy as np
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from wmds import __version__, perception, surface
 from wmds._io import atomic_write_text, json_default
+from wmds._progress import StudyProgress
 from wmds.design import Design, load_design, preset_names
 from wmds.report import _figures as figures
 from wmds.report._html import Section, Table, figure_from_matplotlib, write_report
@@ -850,28 +850,28 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
     design = load_design(design_name)
     steps = ["floor", "relation", "horizontal", "vertical", "hexapod", "tyres", "energy", "latency", "perception",
              "report"]
-    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
-                  disable=not progress, transient=True) as bar:
-        task = bar.add_task("wmds run: floor", total=len(steps))
+    with StudyProgress("wmds run", enabled=progress) as bar:
+        done = iter(range(1, len(steps) + 1))
+        bar.update("wmds run: floor", 0.0)
         ov = floor_overview(seed=seed)
-        bar.update(task, advance=1, description="wmds run: depth-gauge relation")
+        bar.update("wmds run: depth-gauge relation", next(done) / len(steps))
         asphalt_phi = float(ov.relation.roughness(ASPHALT_DEPTH_GAUGE_M))
         floor_sec, floor_data = _floor_sections(ov, asphalt_phi)
-        bar.update(task, advance=1, description="wmds run: horizontal dynamics")
+        bar.update("wmds run: horizontal dynamics", next(done) / len(steps))
         hor_sec, hor_data, motion, run = _horizontal_section(design, seed)
-        bar.update(task, advance=1, description="wmds run: vertical dynamics and the acceptable floor")
+        bar.update("wmds run: vertical dynamics and the acceptable floor", next(done) / len(steps))
         ver_sec, ver_data = _vertical_section(design, motion, run, seed)
-        bar.update(task, advance=1, description="wmds run: hexapod control and the floor with control")
+        bar.update("wmds run: hexapod control and the floor with control", next(done) / len(steps))
         hex_sec, hex_data = _hexapod_section(design, motion, run, seed, ver_data.acceptable)
-        bar.update(task, advance=1, description="wmds run: solid against pneumatic tyres")
+        bar.update("wmds run: solid against pneumatic tyres", next(done) / len(steps))
         tyre_sec, tyre_data = _tyre_section(design, motion, run, seed)
-        bar.update(task, advance=1, description="wmds run: power and energy")
+        bar.update("wmds run: power and energy", next(done) / len(steps))
         en_sec, en_data = _energy_section(design, run)
-        bar.update(task, advance=1, description="wmds run: motion-cue latency")
+        bar.update("wmds run: motion-cue latency", next(done) / len(steps))
         lat_sec, lat_data = _latency_section(design)
-        bar.update(task, advance=1, description="wmds run: perception")
+        bar.update("wmds run: perception", next(done) / len(steps))
         perc_sec, perc_data = _perception_section(design)
-        bar.update(task, advance=1, description="wmds run: report")
+        bar.update("wmds run: report", next(done) / len(steps))
         verdicts = _verdicts(design, hor_data, ver_data, hex_data, en_data, lat_data)
         sections = [_verdict_section(verdicts), _design_section(design), floor_sec, hor_sec, ver_sec, hex_sec, tyre_sec,
                     en_sec, lat_sec, perc_sec]
@@ -895,6 +895,5 @@ def run_main_job(design_name: str, out_dir: str | Path, *, seed: int = 1, progre
         )
         atomic_write_text(out_dir / "summary.json",
                           json.dumps(summary.to_dict(), indent=2, default=json_default) + "\n")
-        bar.update(task, advance=1)
     return summary
 
