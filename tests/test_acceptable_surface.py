@@ -370,9 +370,12 @@ def test_grid_result_has_the_json_keys_and_resumes_from_stored_points(tmp_path):
     assert set(out["rows"][0]) == {"scale", "exceedance", "roughness_coefficient_m3", "roughness_coefficient_m3_range",
                                    "roughness_coefficient_m3_per_seed", "depth_gauge_4m_m", "iso8608_class",
                                    "exceedance_share"}
-    # the stored point keeps the on-disk format of the points written before the typed results
-    # (settings spelled "tire"), so an interrupted grid from then is resumed, not recomputed
+    # the stored point keeps the on-disk format (settings spelled "tire") and names the revision of
+    # the vertical physics it was computed with
     stored = json.loads((tmp_path / "points" / "scale0.7_seed1.json").read_text())
+    from wmds.studies._acceptable import MODEL_REVISION
+
+    assert stored["settings"]["model_revision"] == MODEL_REVISION
     assert set(stored) == {"settings", "point"} and stored["settings"]["tire"] == "linear"
     assert stored["settings"]["params"].startswith("AcceptableSurfaceParams(tire='linear', ")
     assert set(stored["point"]) == {"seed", "by_exceedance", "elapsed_s"}
@@ -381,3 +384,7 @@ def test_grid_result_has_the_json_keys_and_resumes_from_stored_points(tmp_path):
         assert saved["roughness_coefficient_m3"] == row["roughness_coefficient_m3_per_seed"][0]
     again = acceptable_surface_grid(DESIGN, **kw)
     assert again.points_reused == 1 and again.rows == first.rows
+    # a point of an older physics revision is computed again, never reused
+    stored["settings"]["model_revision"] = MODEL_REVISION - 1
+    (tmp_path / "points" / "scale0.7_seed1.json").write_text(json.dumps(stored))
+    assert acceptable_surface_grid(DESIGN, **kw).points_reused == 0

@@ -58,6 +58,11 @@ if TYPE_CHECKING:  # _transient builds on this module
 Progress = Callable[[str, float], None]
 """``progress(description, fraction_done)`` with fraction_done in [0, 1] of the current task."""
 
+MODEL_REVISION = 2
+"""Revision of the vertical physics behind a stored point (part of every point's key, so a study
+resumed after a change never reuses points of the older physics). 2: a_v with the head's x and y,
+contact ending at zero tyre deflection (issue 15)."""
+
 ASPHALT_DEPTH_GAUGE_M = 0.002
 """What road asphalt achieves: about 2 mm depth gauge over 4 m (05-vertical.md)."""
 
@@ -1289,7 +1294,8 @@ def acceptable_surface_grid(design: Design, *, scales: Sequence[float] = (0.5, 0
     # exceedances and settings; the exact scale is part of each point's key. The key keeps the
     # spelling "tire" of the points stored before the field was renamed, so they stay reusable.
     design_hash = design_sha256(design)
-    settings = {"design": design.name, "design_sha256": design_hash, "tire": p.tyre, "minutes": minutes,
+    settings = {"model_revision": MODEL_REVISION, "design": design.name, "design_sha256": design_hash, "tire": p.tyre,
+                "minutes": minutes,
                 "scenario_seed": scenario_seed, "exceedances": es,
                 "params": repr(p).replace("AcceptableSurfaceParams(tyre=", "AcceptableSurfaceParams(tire=", 1)}
     motion = None

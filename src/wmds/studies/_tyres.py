@@ -38,6 +38,7 @@ from wmds.design import Design
 from wmds.hexapod import DOFS, design_control
 from wmds.perception import weight
 from wmds.studies._acceptable import (
+    MODEL_REVISION,
     AcceptableSurfaceParams,
     Progress,
     _check_exceedance,
@@ -340,7 +341,8 @@ def tyre_comparison(design: Design, *, tyres: Sequence[str] = COMPARISON_TYRES,
     if horizontal is not None and not math.isclose(float(horizontal.summary.scale), ref_s):
         raise ParameterError(f"the horizontal run is at s = {horizontal.summary.scale:g}, not at the reference scale "
                              f"{ref_s:g}")
-    settings = {"study": "tyre-comparison", "design": design.name, "design_sha256": design_sha256(design),
+    settings = {"study": "tyre-comparison", "model_revision": MODEL_REVISION, "design": design.name,
+                "design_sha256": design_sha256(design),
                 "drive_sha256": _motion_sha256(motion), "exceedances": list(es),
                 "params": repr(replace(p, tyre="design", control="none"))}
     relation = _relation(p.waviness)
