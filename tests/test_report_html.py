@@ -55,3 +55,29 @@ def test_progress_without_a_terminal_writes_log_lines():
     with StudyProgress("study", stream=quiet, enabled=False) as p:
         p.update("step", 0.5)
     assert quiet.getvalue() == ""
+
+
+def test_help_texts_cite_only_shipped_docs():
+    """Every command's and option's help refers to files in docs/ (the spec is not shipped)."""
+    import re
+    from pathlib import Path
+
+    import typer
+
+    from wmds.cli import app
+
+    root = Path(__file__).resolve().parents[1]
+    texts = []
+
+    def walk(cmd):
+        texts.append(cmd.help or "")
+        texts.extend(getattr(p, "help", None) or "" for p in cmd.params)
+        for sub in getattr(cmd, "commands", {}).values():
+            walk(sub)
+
+    walk(typer.main.get_command(app))
+    assert len(texts) > 100
+    for t in texts:
+        assert not re.search(r"\b\d\d-[a-z-]+\.md", t), t
+        for ref in re.findall(r"docs/[\w.-]+\.md", t):
+            assert (root / ref).is_file(), ref

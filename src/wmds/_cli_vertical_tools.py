@@ -142,7 +142,7 @@ def register(vertical_app: typer.Typer) -> None:
         as_json: JsonOpt = False,
     ) -> None:
         """Simulate a measured floor and compare band r.m.s. and total-vibration-value distribution
-        with the measured trials (05-vertical.md)."""
+        with the measured trials (docs/vertical-identification.md)."""
         from wmds.design import load_design
         from wmds.surface import GridSurface
         from wmds.vertical import VerticalParams, validate_on_floor

@@ -673,7 +673,7 @@ def acceptable_surface_cmd(
                                                                   "--grid also the finished points, table and figure.")] = None,
     as_json: JsonOpt = False,
 ) -> None:
-    """The roughest floor whose vibration the driver does not perceive (05-vertical.md)."""
+    """The roughest floor whose vibration the driver does not perceive (docs/acceptable-surface.md)."""
     from wmds._io import atomic_path
     from wmds._progress import StudyProgress
     from wmds.design import load_design
