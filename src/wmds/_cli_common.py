@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from pathlib import Path
 from typing import Annotated, Any
 
 import typer
@@ -44,3 +45,34 @@ def parse_floats(text: str, option: str) -> list[float]:
     if not values or not all(math.isfinite(v) for v in values):
         raise ParameterError(f"{option} {text!r}: give at least one finite number")
     return values
+
+
+def check_out_dir(path: Path, option: str = "--out") -> Path:
+    """Create the output folder ``path`` (and its parents) and check it can be written, before any
+    work is done; a one-line :class:`ParameterError` otherwise."""
+    import tempfile
+
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ParameterError(f"{option} {path}: is a file, not a folder; give a folder (it is created if needed)")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        raise ParameterError(f"{option} {path}: cannot write there ({exc.strerror or exc}); "
+                             "choose a writable folder") from None
+    return path
+
+
+def check_out_file(path: Path, suffixes: tuple[str, ...] | None = None, option: str = "--out") -> Path:
+    """Check before any work that the output file ``path`` can be written: not a folder, one of
+    ``suffixes`` (lower case, with the dot) if given, its folder created and writable."""
+    path = Path(path)
+    if path.is_dir():
+        raise ParameterError(f"{option} {path}: is a folder; give a file name"
+                             + (f" ending in {' or '.join(suffixes)}" if suffixes else ""))
+    if suffixes is not None and path.suffix.lower() not in suffixes:
+        raise ParameterError(f"{option} {path}: give a file ending in {' or '.join(suffixes)}")
+    check_out_dir(path.parent if str(path.parent) else Path("."), option=f"{option} {path}: its folder")
+    return path

@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, err, out, parse_floats, print_json
+from wmds._cli_common import JsonOpt, check_out_dir, err, out, parse_floats, print_json
 from wmds._errors import ParameterError
 
 DesignOpt = Annotated[str, typer.Option(help="Preset name or design TOML file.")]
@@ -159,7 +159,7 @@ def register(app: typer.Typer) -> None:
         if seed < 0:
             raise ParameterError(f"--seed {seed}: give a non-negative integer")
         if out_dir is not None:
-            _writable_dir(out_dir)
+            check_out_dir(out_dir)
         d = load_design(design)
         with err.status("hexapod on the floors", spinner="dots") if not as_json else _null():
             res = hexapod_requirements(d, phis, control=control, minutes=minutes, scale=scale, seed=seed)
@@ -277,18 +277,6 @@ def register(app: typer.Typer) -> None:
 def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
         raise ParameterError(f"--{name} {value!r}: use one of {', '.join(choices)}")
-
-
-def _writable_dir(path: Path) -> None:
-    """Create ``path`` and check it can be written, before any work is done."""
-    import tempfile
-
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=path):
-            pass
-    except OSError as exc:
-        raise ParameterError(f"--out {path}: cannot write there ({exc.strerror}); choose a writable folder") from None
 
 
 def _null():

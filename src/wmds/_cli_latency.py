@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, out, print_json
+from wmds._cli_common import JsonOpt, check_out_file, out, print_json
 
 
 def _ms(x: float | None) -> str:
@@ -40,6 +40,8 @@ def register(app: typer.Typer) -> None:
         from wmds.latency import latency_study
 
         d = load_design(design)
+        if out_file is not None:
+            check_out_file(out_file)
         with StudyProgress("latency", enabled=not as_json) as bar:
 
             def step(done: int, total: int, label: str) -> None:

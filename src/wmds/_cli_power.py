@@ -8,7 +8,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, err, out, print_json
+from wmds._cli_common import JsonOpt, check_out_file, err, out, print_json
 from wmds._errors import ParameterError
 
 
@@ -35,6 +35,8 @@ def register(app: typer.Typer) -> None:
         from wmds.powertrain import identify_experiment
 
         d = load_design(design)
+        if map_out is not None:
+            check_out_file(map_out, (".csv",), option="--map-out")
         with err.status(f"{experiment} experiment", spinner="dots") if not as_json else nullcontext():
             res = identify_experiment(d, experiment, file=file, virtual=virtual, map_out=map_out)
         if as_json:

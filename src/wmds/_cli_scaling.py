@@ -8,7 +8,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, out, print_json
+from wmds._cli_common import JsonOpt, check_out_dir, out, print_json
 from wmds._errors import ParameterError
 
 
@@ -70,6 +70,8 @@ def register(app: typer.Typer) -> None:
         if seeds < 1:
             raise ParameterError(f"--seeds {seeds}: give the number of urban drives, at least 1")
         d = load_design(design)
+        if out_dir is not None:
+            check_out_dir(out_dir)
         motions = None
         if scenario:
             motions = {}

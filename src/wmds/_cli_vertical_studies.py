@@ -12,20 +12,8 @@ import typer
 
 import math
 
-from wmds._cli_common import JsonOpt, TyreOpt, err, out, parse_floats, print_json
+from wmds._cli_common import JsonOpt, TyreOpt, check_out_dir, err, out, parse_floats, print_json
 from wmds._errors import ParameterError
-
-
-def _check_out(path: Path) -> None:
-    """Create ``path`` and check it can be written, before any work is done."""
-    import tempfile
-
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=path):
-            pass
-    except OSError as exc:
-        raise ParameterError(f"--out {path}: cannot write there ({exc.strerror}); choose a writable folder") from None
 
 
 def register(vertical_app: typer.Typer) -> None:
@@ -116,7 +104,7 @@ def register(vertical_app: typer.Typer) -> None:
                       reference_scale=reference_scale, controls=ctrl_list, minutes=minutes, seeds=seeds,
                       scenario_seed=scenario_seed)
         if out_dir is not None:
-            _check_out(out_dir)
+            check_out_dir(out_dir)
         from wmds._progress import StudyProgress
 
         with StudyProgress("tyre comparison", enabled=not as_json) as bar:

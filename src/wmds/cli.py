@@ -17,7 +17,7 @@ import typer
 from rich.text import Text
 
 from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_vertical_studies, _cli_vertical_tools
-from wmds._cli_common import JsonOpt, TyreOpt, err, out, parse_floats, print_json
+from wmds._cli_common import JsonOpt, TyreOpt, check_out_dir, check_out_file, err, out, parse_floats, print_json
 from wmds._errors import ParameterError, WmdsError
 from wmds._io import json_default
 
@@ -72,8 +72,11 @@ def run(
     as_json: JsonOpt = False,
 ) -> None:
     """Run the main job on built-in defaults: write report.html and summary.json."""
+    from wmds.design import load_design
     from wmds.report import run_main_job
 
+    load_design(design)  # a bad design, and an output folder that cannot be written, fail before the work
+    check_out_dir(out_dir)
     summary = run_main_job(design, out_dir, seed=seed, progress=not as_json)
     if as_json:
         print_json(summary.to_dict())
@@ -181,6 +184,7 @@ def simulate(
     from wmds.studies import horizontal_run
 
     d = load_design(design)
+    check_out_dir(out_dir)
     if not (0.0 < scale <= 2.0):
         raise ParameterError(f"--scale {scale}: must be in (0, 2]")
     if scenario_src == "urban":
@@ -339,6 +343,7 @@ def surface_generate(
 
     from wmds import surface
 
+    check_out_file(out_file, (".csv", ".parquet", ".npz", ".crg"))
     if (roughness is None) == (iso_class is None):
         raise ParameterError("give exactly one of --roughness PHI_M3 or --class A..H")
     if (length is None) == (size is None):
@@ -513,6 +518,7 @@ def scenario_urban(
         raise ParameterError(f"--minutes {minutes}: must be in (0, 600]")
     if out_file.suffix.lower() not in (".csv", ".parquet"):
         raise ParameterError(f"--out {out_file}: write a scenario as .csv or .parquet")
+    check_out_file(out_file, (".csv", ".parquet"))
     motion = scenario.urban_parcours(minutes, seed=seed, sample_rate_hz=rate)
     _write_motion(motion, out_file)
     _print_stats({"out": str(out_file), **scenario.scenario_stats(motion)}, as_json,
@@ -547,6 +553,7 @@ def scenario_manoeuvre(
     if extra:
         raise ParameterError(f"{name} does not take {', '.join(extra)}; it takes "
                              + ", ".join(f"--{o.replace('_', '-')}" for o in sorted(used)))
+    check_out_file(out_file, (".csv", ".parquet"))
     kwargs = {kw: conv(given[opt] if given[opt] is not None else default)
               for kw, opt, default, conv in _MANOEUVRE_OPTIONS[name]}
     motion = scenario.MANOEUVRES[name](**kwargs, sample_rate_hz=rate)
@@ -680,6 +687,8 @@ def acceptable_surface_cmd(
     from wmds.studies import AcceptableSurfaceParams, acceptable_surface, acceptable_surface_grid
 
     d = load_design(design)
+    if out_dir is not None:
+        check_out_dir(out_dir)
     params = AcceptableSurfaceParams(tyre=tyre, control=control)
     exceedances = parse_floats(exceed, "--exceed") if not grid else [0.0, 0.1, 0.5]
     with StudyProgress("acceptable surface", enabled=not as_json) as bar:
