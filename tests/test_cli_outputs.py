@@ -42,3 +42,22 @@ def test_bad_output_path_fails_before_the_work(tmp_path, capsys, k):
     assert (tmp_path / "blocker").read_text() == "keep me"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["blocker", "existing-folder"]
     assert not any((tmp_path / "existing-folder").iterdir())
+
+
+@pytest.mark.parametrize("args", [
+    ["run", "--seed", "-1"],
+    ["simulate", "--out", "x", "--seed", "-1"],
+    ["surface", "generate", "--seed", "-1", "--class", "A", "--length", "10", "--out", "p.csv"],
+    ["scenario", "urban", "--seed", "-1", "--out", "u.csv"],
+    ["acceptable-surface", "--scenario-seed", "-1"],
+    ["hexapod", "requirements", "--seed", "-1"],
+    ["energy", "--seed", "-1"],
+    ["vertical", "identify", "--virtual", "--seed", "-1"],
+])
+def test_negative_seed_is_a_usage_error(tmp_path, monkeypatch, capsys, args):
+    """A negative seed is refused by the option itself (usage error, exit 2), before any work."""
+    monkeypatch.chdir(tmp_path)
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "seed" in err.lower()
+    assert not list(tmp_path.iterdir())

@@ -142,7 +142,7 @@ def register(app: typer.Typer) -> None:
             help="Roughness coefficients of the floors, m^3, comma-separated (default 1e-10 ... 1.6e-5).")] = None,
         minutes: Annotated[float, typer.Option(help="Length of the urban parcours, min.")] = 5.0,
         scale: Annotated[float, typer.Option(help="Motion scaling factor.")] = 0.7,
-        seed: Annotated[int, typer.Option(help="Floor seed (>= 0).")] = 1,
+        seed: Annotated[int, typer.Option(help="Floor seed (>= 0).", min=0)] = 1,
         out_dir: Annotated[Optional[Path], typer.Option(
             "--out", help="Folder for requirements.json, .csv and .png.")] = None,
         as_json: JsonOpt = False,

@@ -65,7 +65,7 @@ def register(app: typer.Typer) -> None:
             "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
                                 "refused).")] = 0.2,
         minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 20.0,
-        seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
+        seed: Annotated[int, typer.Option(help="Seed of the urban parcours.", min=0)] = 0,
         scale: Annotated[float, typer.Option(
             help="Motion scaling factor s, 0 < s <= 2 (the criterion: s = 1).")] = 1.0,
         session_h: Annotated[Optional[float], typer.Option(

@@ -106,7 +106,7 @@ def register(vertical_app: typer.Typer) -> None:
         design: Annotated[str, typer.Option(help="--virtual: preset name or design TOML.")] = "morpheus-vd2019",
         speeds: Annotated[str, typer.Option(help="--virtual: speeds, m/s, comma separated.")] = "1,2,3",
         trials: Annotated[int, typer.Option(help="--virtual: trials per speed.")] = 20,
-        seed: Annotated[int, typer.Option(help="--virtual: seed of floors and noise.")] = 0,
+        seed: Annotated[int, typer.Option(help="--virtual: seed of floors and noise.", min=0)] = 0,
         floor: Annotated[str, typer.Option(help="--virtual: surface (2-D field) or tracks (1-D profiles).")] = "surface",
         bar_height: Annotated[float, typer.Option(help="--virtual: bar height, m.")] = 0.03,
         as_json: JsonOpt = False,

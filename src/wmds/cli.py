@@ -68,7 +68,7 @@ app.add_typer(vertical_app, name="vertical")
 def run(
     design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("wmds-out"),
-    seed: Annotated[int, typer.Option(help="Seed of the default floor.")] = 1,
+    seed: Annotated[int, typer.Option(help="Seed of the default floor.", min=0)] = 1,
     as_json: JsonOpt = False,
 ) -> None:
     """Run the main job on built-in defaults: write report.html and summary.json."""
@@ -172,7 +172,7 @@ def simulate(
         "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
                             "refused).")] = 0.2,
     minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 10.0,
-    seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
+    seed: Annotated[int, typer.Option(help="Seed of the urban parcours.", min=0)] = 0,
     scale: Annotated[float, typer.Option(help="Motion scaling factor s.")] = 0.7,
     record_rate: Annotated[float, typer.Option(help="Sample rate of platform.parquet, Hz.")] = 100.0,
     as_json: JsonOpt = False,
@@ -328,7 +328,7 @@ def _parse_size(size: str) -> tuple[float, float]:
 @surface_app.command("generate")
 def surface_generate(
     out_file: Annotated[Path, typer.Option("--out", help="Output: .csv/.parquet (1-D profile), .npz or .crg (2-D window).")],
-    seed: Annotated[int, typer.Option(help="Random seed.")],
+    seed: Annotated[int, typer.Option(help="Random seed.", min=0)],
     roughness: Annotated[Optional[float], typer.Option(
         help="Roughness coefficient Phi_h(1 rad/m) in m^3 (1 cm^3 = 1e-6).")] = None,
     iso_class: Annotated[Optional[str], typer.Option("--class", help="ISO 8608 class A..H (its mean).")] = None,
@@ -507,7 +507,7 @@ def _print_stats(stats: dict, as_json: bool, header: str) -> None:
 def scenario_urban(
     out_file: Annotated[Path, typer.Option("--out", help="Output .csv or .parquet.")],
     minutes: Annotated[float, typer.Option(help="Duration, min.")] = 60.0,
-    seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
+    seed: Annotated[int, typer.Option(help="Random seed.", min=0)] = 0,
     rate: Annotated[float, typer.Option(help="Sample rate, Hz.")] = 1000.0,
     as_json: JsonOpt = False,
 ) -> None:
@@ -673,7 +673,7 @@ def acceptable_surface_cmd(
                                              "(--grid: always 0, 0.1, 0.5).")] = "0",
     minutes: Annotated[float, typer.Option(help="Length of the urban parcours, min.")] = 60.0,
     seeds: Annotated[int, typer.Option(help="Floor realisations (median and range).")] = 3,
-    scenario_seed: Annotated[int, typer.Option(help="Seed of the urban parcours.")] = 0,
+    scenario_seed: Annotated[int, typer.Option(help="Seed of the urban parcours.", min=0)] = 0,
     grid: Annotated[bool, typer.Option("--grid", help="Sweep --scales and exceedances 0, 10, 50 %.")] = False,
     scales: Annotated[str, typer.Option(help="Scaling factors of --grid.")] = "0.5,0.6,0.7,0.8,0.9,1.0",
     out_dir: Annotated[Optional[Path], typer.Option("--out", help="Folder for the result (acceptable_surface.json); with "
