@@ -27,6 +27,15 @@ TyreOpt = Annotated[str, typer.Option(
                              "shipped 205/60R15 unless the design names a file) | linear (the design's tyre "
                              "linearised) | PATH of an MF-Swift .tir.")]
 """The ``--json`` option of every command."""
+ResampleOpt = Annotated[bool, typer.Option(
+    "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
+                                 "interpolate it linearly onto a uniform grid at its median step "
+                                 "(default: refuse it).")]
+"""``--resample-irregular`` of every command that reads a drive file."""
+MaxGapOpt = Annotated[float, typer.Option(
+    "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
+                        "refused).")]
+"""``--max-gap-s`` of every command that reads a drive file."""
 
 
 def print_json(data: Any) -> None:

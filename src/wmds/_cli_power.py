@@ -8,7 +8,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, check_out_file, err, out, print_json
+from wmds._cli_common import JsonOpt, MaxGapOpt, ResampleOpt, check_out_file, err, out, print_json
 from wmds._errors import ParameterError
 
 
@@ -57,13 +57,8 @@ def register(app: typer.Typer) -> None:
     def energy(
         design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
         scenario_src: Annotated[str, typer.Option("--scenario", help="Scenario .csv/.parquet, or 'urban'.")] = "urban",
-        resample_irregular: Annotated[bool, typer.Option(
-            "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
-                                         "interpolate it linearly onto a uniform grid at its median step "
-                                         "(default: refuse it).")] = False,
-        max_gap_s: Annotated[float, typer.Option(
-            "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
-                                "refused).")] = 0.2,
+        resample_irregular: ResampleOpt = False,
+        max_gap_s: MaxGapOpt = 0.2,
         minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 20.0,
         seed: Annotated[int, typer.Option(help="Seed of the urban parcours.", min=0)] = 0,
         scale: Annotated[float, typer.Option(

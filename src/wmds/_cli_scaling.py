@@ -8,7 +8,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from wmds._cli_common import JsonOpt, check_out_dir, out, print_json
+from wmds._cli_common import JsonOpt, MaxGapOpt, ResampleOpt, check_out_dir, out, print_json
 from wmds._errors import ParameterError
 
 
@@ -43,13 +43,8 @@ def register(app: typer.Typer) -> None:
         seeds: Annotated[int, typer.Option(help="Number of urban drives (seeds 0..N-1).")] = 4,
         scenario: Annotated[Optional[list[Path]], typer.Option(
             "--scenario", help="Scenario .csv/.parquet instead of the urban parcours (repeatable).")] = None,
-        resample_irregular: Annotated[bool, typer.Option(
-            "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
-                                         "interpolate it linearly onto a uniform grid at its median step "
-                                         "(default: refuse it).")] = False,
-        max_gap_s: Annotated[float, typer.Option(
-            "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
-                                "refused).")] = 0.2,
+        resample_irregular: ResampleOpt = False,
+        max_gap_s: MaxGapOpt = 0.2,
         out_dir: Annotated[Optional[Path], typer.Option(
             "--out", help="Folder for points/, scaling.json, scaling.csv, scaling.png; reruns reuse "
                           "finished points.")] = None,

@@ -17,7 +17,8 @@ import typer
 from rich.text import Text
 
 from wmds import _cli_hexapod, _cli_latency, _cli_power, _cli_scaling, _cli_vertical_studies, _cli_vertical_tools
-from wmds._cli_common import JsonOpt, TyreOpt, check_out_dir, check_out_file, err, out, parse_floats, print_json
+from wmds._cli_common import (JsonOpt, MaxGapOpt, ResampleOpt, TyreOpt, check_out_dir, check_out_file, err, out,
+                              parse_floats, print_json)
 from wmds._errors import ParameterError, WmdsError
 from wmds._io import json_default
 
@@ -164,13 +165,8 @@ def simulate(
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder (platform.parquet, summary.json).")],
     design: Annotated[str, typer.Option(help="Preset name or design TOML file.")] = "morpheus",
     scenario_src: Annotated[str, typer.Option("--scenario", help="Scenario .csv/.parquet, or 'urban'.")] = "urban",
-    resample_irregular: Annotated[bool, typer.Option(
-        "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
-                                     "interpolate it linearly onto a uniform grid at its median step "
-                                     "(default: refuse it).")] = False,
-    max_gap_s: Annotated[float, typer.Option(
-        "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
-                            "refused).")] = 0.2,
+    resample_irregular: ResampleOpt = False,
+    max_gap_s: MaxGapOpt = 0.2,
     minutes: Annotated[float, typer.Option(help="Duration of the urban parcours, min.")] = 10.0,
     seed: Annotated[int, typer.Option(help="Seed of the urban parcours.", min=0)] = 0,
     scale: Annotated[float, typer.Option(help="Motion scaling factor s.")] = 0.7,
@@ -566,13 +562,8 @@ def scenario_manoeuvre(
 def scenario_stats_cmd(
     file: Annotated[Path, typer.Argument(help="Scenario .csv/.parquet (t_s, v_mps, a_x_mps2, a_y_mps2, "
                                               "yaw_rate_radps).")],
-    resample_irregular: Annotated[bool, typer.Option(
-        "--resample-irregular", help="Accept a scenario file with irregular time steps (CAN, phone logs): "
-                                     "interpolate it linearly onto a uniform grid at its median step "
-                                     "(default: refuse it).")] = False,
-    max_gap_s: Annotated[float, typer.Option(
-        "--max-gap-s", help="With --resample-irregular: longest time step bridged, s (a longer one is "
-                            "refused).")] = 0.2,
+    resample_irregular: ResampleOpt = False,
+    max_gap_s: MaxGapOpt = 0.2,
     as_json: JsonOpt = False,
 ) -> None:
     """Statistics of a scenario: speeds, standstill, acceleration quantiles."""

@@ -157,26 +157,34 @@ class DofPlant:
         w = math.sqrt(max(a0, 0.0))
         return w, (a1 / (2.0 * w) if w > 0.0 else math.inf)
 
+    @functools.cached_property
+    def _pole_pair(self) -> tuple[float, float]:
+        return self._low_pair(self._polys()[3])
+
+    @functools.cached_property
+    def _zero_pair(self) -> tuple[float, float]:
+        return self._low_pair(self._polys()[1])
+
     @property
     def pole_radps(self) -> float:
         """Natural frequency of the MRB pole (= the DB resonance), rad/s: sqrt(C / M) for solid
         tyres."""
-        return self._low_pair(self._polys()[3])[0]
+        return self._pole_pair[0]
 
     @property
     def pole_damping(self) -> float:
         """Damping ratio of the pole pair: D / (2 sqrt(C M)) for solid tyres."""
-        return self._low_pair(self._polys()[3])[1]
+        return self._pole_pair[1]
 
     @property
     def zero_radps(self) -> float:
         """Natural frequency of the MRB zero pair, rad/s: sqrt(C / m_B) for solid tyres."""
-        return self._low_pair(self._polys()[1])[0]
+        return self._zero_pair[0]
 
     @property
     def zero_damping(self) -> float:
         """Damping ratio of the MRB zero pair: D / (2 sqrt(C m_B)) for solid tyres."""
-        return self._low_pair(self._polys()[1])[1]
+        return self._zero_pair[1]
 
     def deviated(self, frequency_factor: float = 1.0, damping_factor: float = 1.0) -> DofPlant:
         """The plant with its natural frequencies times ``frequency_factor`` (stiffnesses times its

@@ -44,7 +44,7 @@ from wmds._geometry import plane_through
 from wmds._io import atomic_write_text, json_default
 from wmds._results import Result, json_field
 from wmds.design import G, Design
-from wmds.hexapod import CONTROLS, HexapodVerticalModel
+from wmds.hexapod import CONTROLS, HexapodVerticalModel, resolve_tire
 from wmds.perception import direction_deviation, evaluate_vibration, weber_ratio
 from wmds.platform import WheelDrive, quasi_static_wheel_loads
 from wmds.surface import DEFAULT_PATH_SPACING_M, PathNodes, SurfaceField, iso8608_class, path_track_nodes
@@ -171,10 +171,7 @@ def check_tyre(tyre: str) -> str:
 def hexapod_tyre(design: Design, tyre: str) -> str:
     """The tyre of :class:`wmds.hexapod.HexapodVerticalModel` for a study's tyre choice ("design"
     and "linear" name the design's own tyre)."""
-    check_tyre(tyre)
-    if tyre in ("design", "linear"):
-        tyre = "pneumatic" if design.wheel_unit.tyre.kind == "pneumatic" else "solid"
-    return tyre
+    return resolve_tire(design, "design" if check_tyre(tyre) == "linear" else tyre)
 
 
 def vertical_params(design: Design, tyre: str = "design") -> VerticalParams:

@@ -368,6 +368,7 @@ def tyre_comparison(design: Design, *, tyres: Sequence[str] = COMPARISON_TYRES,
         return poses[key]
 
     points: dict[tuple[str, str, float], list] = {}
+    ref_exc = None  # the reference floor (reference scale, first seed), kept once sampled
     for s in all_scales:
         for j in range(seeds):
             seed = floor_seed0 + j
@@ -381,6 +382,8 @@ def tyre_comparison(design: Design, *, tyres: Sequence[str] = COMPARISON_TYRES,
                         progress(f"s = {s:g}, seed {seed}: {t} tyre, control {c}", done / total)
                     if exc is None:
                         exc = floor_excitation(design, motion.t_s, *pose_at(s), seed=seed, params=p)
+                        if seed == floor_seed0 and math.isclose(s, ref_s):
+                            ref_exc = exc
                     point = _seed_point(design, vps[t], motion, pose_at(s), seed, es,
                                         replace(p, tyre=t, control=c), None, exc=exc)
                     store_point(folder, name, key, point)
@@ -408,7 +411,7 @@ def tyre_comparison(design: Design, *, tyres: Sequence[str] = COMPARISON_TYRES,
     # --- every tyre on the reference floor ---
     vib, psd = [], {}
     pose = pose_at(ref_s)
-    exc = floor_excitation(design, motion.t_s, *pose, seed=floor_seed0, params=p)
+    exc = ref_exc if ref_exc is not None else floor_excitation(design, motion.t_s, *pose, seed=floor_seed0, params=p)
     fs = 1.0 / float(motion.t_s[1] - motion.t_s[0])
     threshold = design.perception.vibration_total_mps2
     for t in tyres:
